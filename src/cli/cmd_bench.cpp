@@ -1,0 +1,40 @@
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.h"
+#include "experiment/benchmark.h"
+
+namespace scarp::cli {
+
+void register_bench(CLI::App& app) {
+  auto opt = std::make_shared<BenchOptions>();
+  auto json = std::make_shared<bool>(false);
+  opt->bed_csv = "../shared/bench/bed30k.csv";
+  auto* c = app.add_subcommand("bench", "Time the shared benchmark case (settled bed at 80 g)");
+  c->add_option("--bed", opt->bed_csv, "bed CSV (x_m,y_m,r_m)")->capture_default_str();
+  c->add_option("--steps", opt->steps, "steps to run")->capture_default_str();
+  c->add_option("--dt", opt->dt, "time step, s")->capture_default_str();
+  c->add_option("--g-level", opt->g_level, "gravity as a multiple of 9.81 m/s^2")->capture_default_str();
+  c->add_option("--threads", opt->threads, "OpenMP threads")->capture_default_str();
+  c->add_flag("--json", *json, "print one JSON object");
+  c->callback([opt, json] {
+    const BenchResult r = run_benchmark(*opt);
+    if (*json) {
+      std::printf("%s\n", to_json(r).c_str());
+    } else {
+      std::printf("particles            %zu\n", r.particles);
+      std::printf("steps                %ld (timed: %ld)\n", r.steps, r.steps - 1);
+      std::printf("threads              %d\n", r.threads);
+      std::printf("loop time            %.3f s\n", r.seconds);
+      std::printf("particle-steps/s     %.4g\n", r.particle_steps_per_s);
+      std::printf("mean contacts/disk   %.3f\n", r.mean_contacts);
+      std::printf("peak RSS / particle  %.0f B\n", r.peak_rss_bytes_per_particle);
+      std::printf("list rebuilds        %ld\n", r.rebuilds);
+      std::printf("unbalanced ratio     %.3g\n", r.unbalanced_ratio);
+    }
+  });
+}
+
+}  // namespace scarp::cli

@@ -1,0 +1,12 @@
+// Each subcommand registers itself on the CLI11 app from its own file (cmd_*.cpp).
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace scarp::cli {
+
+void register_bench(CLI::App& app);
+
+}  // namespace scarp::cli

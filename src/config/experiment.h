@@ -1,0 +1,102 @@
+// The experiment description: everything a study needs, with defaults equal to the reference
+// study's values (../shared/reference/MODEL.md).  Filled from a TOML file by
+// load_experiment() (config/experiment_toml.cpp), which validates every key; the keys and
+// their units are documented in docs/experiment-file.md.  Engine units: SI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace scarp {
+
+struct SpecimenConfig {            // [specimen]  (MODEL.md sections 3, 4, 6)
+  double box_left_m = -0.150;      // wall 4 (hanging-wall end) x
+  double box_right_m = 0.850;      // wall 3 (footwall end) x
+  double height_m = 0.200;         // bed thickness after trimming, H
+  std::vector<double> radii_m = {1.49e-3, 1.05e-3, 0.74e-3};
+  std::vector<double> count_fractions = {0.766, 0.078, 0.156};
+  int layers = 50;                 // pluviation layers
+  double layer_thickness_m = 0.020;
+  int disks_per_layer = 1578;
+  double density_kg_m3 = 1850.0;   // disk density rho
+  double target_unit_weight_kN_m3 = 0.0;  // > 0: derive rho from this and the solid fraction
+  double deposition_friction = 0.73;      // disk-disk friction while settling (lower = denser)
+  double settle_ratio = 0.01;             // "equilibrium": unbalanced-force ratio below this
+  long settle_max_steps = 2000000;        // give up (an error) after this many steps
+  double marker_spacing_m = 0.020;        // marker layers at 20, 40, ..., 200 mm
+  double marker_thickness_m = 0.004;      // disks whose centre is within +-half of it are tagged
+  unsigned long seed = 20100817;
+};
+
+struct ContactConfig {             // [contact]  (MODEL.md section 4, Table 2)
+  double kn0_N_m = 0.5e7;          // Kn0 of Eq. 13
+  double stiffness_exponent = 0.4; // m of Eq. 13
+  double kn_over_ks = 3.0;         // ball kn / ks
+  double reference_depth_m = 0.010;     // sigma_v0' is the overburden at this depth at 1 g
+  double depth_floor_m = 2.98e-3;       // D >= this (D50) for balls at the surface
+  bool stress_dependent = true;         // false: kn = Kn0 everywhere
+  double stiffness_refresh_s = 0.0;     // 0 = automatic (every 200 steps)
+  double surface_bin_m = 0.0;           // 0 = automatic (largest diameter)
+  double wall_kn_N_m = 6.0e12;
+  double wall_ks_N_m = 6.0e12;
+  double friction = 0.73;               // disk-disk (36 deg)
+  double wall_friction = 0.0;
+  double local_damping = 0.7;
+  double dt_safety = 0.8;
+};
+
+struct ConsolidationConfig {       // [consolidation]  (MODEL.md section 7)
+  std::vector<double> g_levels = {1, 10, 20, 30, 40, 50, 60, 70, 80};
+  double central_fraction = 0.6;   // settlement = mean over this central part of the bed width
+  double measure_radius_m = 0.015; // stress measurement circles
+  int profile_points = 9;          // stress-profile depths
+};
+
+struct CalibrationConfig {         // [calibration]  (MODEL.md section 7, Figs. 15-16)
+  double B_kPa = 4631.0;           // Eq. 2
+  double m = 0.4;
+  double phi_deg = 41.0;           // for the analytic K0 (Eqs. 5-9)
+  std::vector<double> kn0_grid_N_m = {0.4e7, 0.5e7, 0.6e7, 0.7e7};
+  std::vector<double> m_grid = {0.3, 0.4, 0.45, 0.5};
+  double m_for_kn0_sweep = 0.4;
+  double kn0_for_m_sweep = 0.5e7;
+  std::string measured_csv;        // optional: g_level, settlement_mm (fit B and m from it)
+  double column_width_m = 0.0;     // > 0: calibrate on a periodic-free narrow column this wide
+  bool enabled = false;            // part of `scarp run`?
+};
+
+struct FaultConfig {               // [fault]  (MODEL.md sections 2, 3, 8)
+  double dip_deg = 60.0;
+  std::string sense = "reverse";   // or "normal"
+  double throw_m = 0.050;          // vertical throw to reach
+  double speed_m_s = 0.0;          // block speed along the fault; 0 = automatic (quasi-static)
+  std::vector<double> g_levels = {1, 40, 80};
+  double profile_every_m = 0.0025; // surface profile every 2.5 mm of throw
+  std::vector<double> snapshot_throws_m = {0.010, 0.020, 0.030, 0.040, 0.050};
+  double scan_spacing_m = 0.002;   // surface scan sampling interval
+  double scan_x_min_m = -0.150;
+  double scan_x_max_m = 0.850;
+  double max_inertial_number = 1e-3;  // the automatic speed keeps I below this
+};
+
+struct OutputConfig {              // [output]
+  std::string dir = "results";
+  bool vtk = true;
+  bool figures = true;
+  double checkpoint_every_s = 60.0;  // wall-clock seconds between checkpoints
+  std::string measured_profiles_csv; // optional: measured surface profiles to overlay
+};
+
+struct ExperimentConfig {
+  std::string name = "study";
+  std::string source_path;         // the TOML file it came from
+  int threads = 0;                 // 0 = all cores
+  SpecimenConfig specimen;
+  ContactConfig contact;
+  ConsolidationConfig consolidation;
+  CalibrationConfig calibration;
+  FaultConfig fault;
+  OutputConfig output;
+};
+
+}  // namespace scarp

@@ -1,0 +1,69 @@
+// The PFC linear contact model, composed from small parts (normal, tangential, damping),
+// written as plain inline functions with no host-only code so a CUDA backend can share them
+// (SCARP_HD expands to __host__ __device__ under nvcc).  Each function is a law with an
+// analytic answer and is tested on its own in tests/engine/test_contact_law.cpp.
+#pragma once
+
+#include <cmath>
+
+#if defined(__CUDACC__)
+#define SCARP_HD __host__ __device__
+#else
+#define SCARP_HD
+#endif
+
+namespace scarp::law {
+
+// Two springs in series (PFC: a contact's stiffness from the two balls', or ball and wall).
+// A zero stiffness on either side gives zero (no contact stiffness).
+SCARP_HD inline double series(double a, double b) {
+  const double s = a + b;
+  return s > 0.0 ? a * b / s : 0.0;
+}
+
+// Contact friction coefficient: the smaller of the two (PFC convention).
+SCARP_HD inline double pair_friction(double mu_a, double mu_b) { return mu_a < mu_b ? mu_a : mu_b; }
+
+// Normal part: linear spring on the overlap, no tension.  overlap > 0 means touching.
+SCARP_HD inline double normal_force(double kn, double overlap) {
+  return overlap > 0.0 ? kn * overlap : 0.0;
+}
+
+// Tangential part: incremental shear force, dFs = -Ks dUs, capped by Coulomb slip at mu*Fn.
+// In 2D the shear force is a scalar along the contact tangent t = (-n_y, n_x); storing it as a
+// scalar on the tangent that turns with the contact is exactly PFC's "rotate the shear force
+// with the contact plane".  dus is the tangential relative displacement increment of the
+// second body with respect to the first, along t.  Returns the new shear force.
+SCARP_HD inline double shear_force(double fs_old, double ks, double dus, double mu, double fn) {
+  double fs = fs_old - ks * dus;
+  const double cap = mu * fn;
+  if (fs > cap) fs = cap;
+  if (fs < -cap) fs = -cap;
+  return fs;
+}
+
+// sign with sign(0) = 0, as PFC's local damping requires.
+SCARP_HD inline double sign0(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+// PFC local damping on one degree of freedom: F_d = -alpha |F| sign(v), F the unbalanced force.
+// Returns F + F_d.
+SCARP_HD inline double locally_damped(double f, double v, double alpha) {
+  return f - alpha * std::fabs(f) * sign0(v);
+}
+
+// Critical time step of one degree of freedom (mass or inertia m on summed stiffness k).
+SCARP_HD inline double critical_step(double m, double k) { return k > 0.0 ? std::sqrt(m / k) : INFINITY; }
+
+// Closest point on segment (ax,ay)-(bx,by) to point (px,py): writes it to (cx,cy).  A point
+// beyond an end maps to that endpoint, so a disk touching a segment's end contacts the endpoint.
+SCARP_HD inline void closest_on_segment(double ax, double ay, double bx, double by, double px,
+                                        double py, double& cx, double& cy) {
+  const double ex = bx - ax, ey = by - ay;
+  const double len2 = ex * ex + ey * ey;
+  double t = len2 > 0.0 ? ((px - ax) * ex + (py - ay) * ey) / len2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  cx = ax + t * ex;
+  cy = ay + t * ey;
+}
+
+}  // namespace scarp::law

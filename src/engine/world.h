@@ -1,0 +1,201 @@
+// The 2D DEM world: disks, line-segment walls, contacts, and the PFC step loop.
+//
+// Layout (see ARCHITECTURE.md): every per-ball quantity is its own flat array (structure of
+// arrays), so the two hot loops each stream only what they read:
+//   * the pair loop reads positions, velocities, spins and radii of both balls plus the pair's
+//     own parameters and shear history, and writes the pair's force into pair arrays;
+//   * the ball loop gathers its pairs' forces through a CSR adjacency in ascending pair order,
+//     adds walls and gravity, applies local damping and integrates.
+// No loop scatters into another thread's memory and no reduction depends on the thread count,
+// so the state after N steps is bit-identical for any number of OpenMP threads.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace scarp {
+
+inline constexpr double kStandardGravity = 9.81;  // m/s^2, the paper's 1 g
+
+// Per-ball contact properties (PFC "ball" properties).
+struct BallMaterial {
+  double density = 1850.0;  // kg/m^3 (unit-thickness disk: m = rho pi r^2 * 1 m)
+  double kn = 0.5e7;        // ball normal stiffness, N/m
+  double ks = 0.5e7 / 3.0;  // ball shear stiffness, N/m
+  double mu = 0.73;         // friction coefficient
+  double alpha = 0.7;       // PFC local damping coefficient
+};
+
+// A rigid line-segment wall.  Walls in the same group >= 0 move together with the group's
+// prescribed velocity; group -1 is fixed.
+struct Wall {
+  double ax = 0, ay = 0, bx = 0, by = 0;  // current endpoints, m
+  double kn = 6.0e12, ks = 6.0e12;        // wall stiffness, N/m
+  double mu = 0.0;                        // friction coefficient
+  int group = -1;
+  int label = 0;  // the user's wall number (the paper's 1..5)
+};
+
+// Headline diagnostics of the current state (PFC conventions, MODEL.md section 5).
+struct Diagnostics {
+  std::size_t balls = 0;
+  std::size_t contacts_ball_ball = 0;  // touching ball-ball pairs
+  std::size_t contacts_ball_wall = 0;
+  double unbalanced_ratio = 0;      // mean |net force on balls| / mean |contact force|
+  double mean_unbalanced_N = 0;     // mean |net force on a ball| (gravity included), N
+  double mean_contact_force_N = 0;  // mean |contact force| over touching contacts, N
+  double max_contact_force_N = 0;
+  double std_contact_force_N = 0;
+  double kinetic_energy_J = 0;      // translational + rotational, per metre of thickness
+  double coordination = 0;          // mean contacts per ball (wall contacts count once)
+};
+
+// One touching contact, for stress measurement and output.  For a ball-wall contact j < 0 and
+// the wall index is -j-1.  The force is the one on body j (or the ball i, for walls: see
+// force_on_i); n points from i to j (from the wall to the ball for walls).
+struct ContactRecord {
+  int i = 0, j = 0;
+  double cx = 0, cy = 0;   // contact point, m
+  double nx = 0, ny = 0;   // unit normal
+  double fn = 0, fs = 0;   // normal (>= 0) and shear force, N (shear along t = (-ny, nx))
+  double lx = 0, ly = 0;   // branch vector from centre i to centre j (or to the contact point), m
+};
+
+class World {
+ public:
+  struct Settings {
+    double g_level = 1.0;        // N: gravity is N * g0 downward
+    double g0 = kStandardGravity;
+    double dt_safety = 0.8;      // factor on the critical time step
+    double fixed_dt = 0.0;       // > 0: use this time step instead of the automatic one
+    int dt_refresh_steps = 20;   // automatic step refreshed at this interval (and on changes)
+    double skin = 0.3e-3;        // Verlet-list skin, m
+    int threads = 0;             // OpenMP threads; 0 = the OpenMP default
+  };
+
+  World() = default;
+  explicit World(const Settings& s) : settings_(s) {}
+
+  // ----- building the world -----
+  // Adds a disk at rest; returns its index.  id is a persistent identity (defaults to a
+  // running counter), tag a user label (the marker layer).
+  std::size_t add_ball(double x, double y, double r, const BallMaterial& mat, int tag = 0,
+                       long id = -1);
+  std::size_t add_wall(const Wall& w);
+  // Removes every ball with remove[i] != 0; contact history of the remaining ones is kept.
+  void remove_balls(const std::vector<char>& remove);
+  void set_group_velocity(int group, double vx, double vy);
+  void set_g_level(double n) { settings_.g_level = n; }
+  void set_threads(int n) { settings_.threads = n; }
+  void set_fixed_dt(double dt) { settings_.fixed_dt = dt; dt_dirty_ = true; }
+  // Per-ball stiffness (N/m); pair stiffnesses and the time step follow.
+  void set_ball_stiffness(std::size_t i, double kn, double ks);
+  void set_ball_friction(std::size_t i, double mu);
+  void set_ball_velocity(std::size_t i, double vx, double vy, double w);
+  void set_ball_damping(std::size_t i, double alpha);
+  void set_wall_friction(std::size_t w, double mu);
+
+  // ----- stepping -----
+  void step(long n = 1);
+  double dt();                     // the time step the next step will use, s
+  double time() const { return time_; }
+  long step_count() const { return steps_; }
+  const Settings& settings() const { return settings_; }
+
+  // ----- reading the state -----
+  std::size_t size() const { return x_.size(); }
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+  const std::vector<double>& theta() const { return th_; }
+  const std::vector<double>& vx() const { return vx_; }
+  const std::vector<double>& vy() const { return vy_; }
+  const std::vector<double>& spin() const { return w_; }
+  const std::vector<double>& radius() const { return r_; }
+  const std::vector<double>& mass() const { return m_; }
+  const std::vector<double>& kn() const { return kn_; }
+  const std::vector<double>& ks() const { return ks_; }
+  const std::vector<double>& friction() const { return mu_; }
+  const std::vector<double>& damping() const { return alpha_; }
+  const std::vector<double>& density() const { return rho_; }
+  const std::vector<int>& tag() const { return tag_; }
+  const std::vector<long>& id() const { return id_; }
+  // Unbalanced force and moment on each ball at the last step (contacts + gravity), N and N m.
+  const std::vector<double>& force_x() const { return fx_; }
+  const std::vector<double>& force_y() const { return fy_; }
+  const std::vector<double>& moment() const { return tq_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  // Total force that the balls exert on the walls of a group, N (per metre of thickness).
+  void group_reaction(int group, double& fx, double& fy) const;
+  void group_displacement(int group, double& dx, double& dy) const;
+  void set_tag(std::size_t i, int tag) { tag_[i] = tag; }
+
+  Diagnostics diagnostics() const;
+  std::vector<ContactRecord> contacts() const;
+  // 64-bit FNV-1a hash of the dynamic state (positions, rotations, velocities, spins and
+  // contact history), for determinism tests.
+  std::uint64_t state_hash() const;
+
+  // Binary snapshot of everything needed to continue bit-identically (no framing: the
+  // checkpoint layer adds version, checksum and atomic writes).
+  void save_state(std::ostream& out) const;
+  void load_state(std::istream& in);  // throws std::runtime_error on malformed data
+
+  std::size_t pair_capacity() const { return pi_.size(); }  // candidate pairs in the list
+  long rebuild_count() const { return rebuilds_; }
+
+ private:
+  void ensure_lists();
+  void rebuild_lists();
+  void refresh_pair_params();
+  void refresh_dt();
+  int nthreads() const;
+
+  Settings settings_;
+  double time_ = 0;
+  long steps_ = 0;
+  long rebuilds_ = 0;
+  long next_id_ = 0;
+  double dt_ = 0;
+  bool dt_dirty_ = true;
+  long dt_age_ = 0;
+  bool lists_dirty_ = true;
+  bool params_dirty_ = true;
+
+  // hot kinematics
+  std::vector<double> x_, y_, th_, vx_, vy_, w_;
+  // unbalanced force of the last step
+  std::vector<double> fx_, fy_, tq_;
+  // ball properties
+  std::vector<double> r_, m_, inv_m_, inv_i_, kn_, ks_, mu_, alpha_, rho_;
+  // cold
+  std::vector<int> tag_;
+  std::vector<long> id_;
+  // Verlet reference positions and the largest squared displacement since the last build
+  std::vector<double> xref_, yref_;
+  double max_disp2_ = 0;
+  std::vector<double> wall_disp_;  // |displacement| of each wall since the last build
+
+  // candidate ball-ball pairs (i < j), rows ordered by i then j
+  std::vector<int> pi_, pj_;
+  std::vector<std::size_t> prow_;  // prow_[i]..prow_[i+1]: pairs whose first ball is i
+  std::vector<double> pkn_, pks_, pmu_;  // pair stiffness in series, friction
+  std::vector<double> pfs_, pfn_;        // shear history, last normal force
+  std::vector<double> pfx_, pfy_;        // force on j (minus on i) of the last step
+  std::vector<double> pt_;               // moment on i (2k) and on j (2k+1)
+  std::vector<std::size_t> adj_off_;     // CSR over balls of entries 2k+side, ascending k
+  std::vector<std::uint32_t> adj_;
+
+  // candidate ball-wall pairs, CSR by ball
+  std::vector<std::size_t> wrow_;
+  std::vector<int> wwall_;
+  std::vector<double> wkn_, wks_, wmu_, wfs_, wfn_, wfx_, wfy_;
+
+  std::vector<Wall> walls_;
+  struct Group { double vx = 0, vy = 0, dx = 0, dy = 0; };
+  std::vector<Group> groups_;
+};
+
+}  // namespace scarp

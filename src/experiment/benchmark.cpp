@@ -1,0 +1,80 @@
+#include "experiment/benchmark.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "engine/errors.h"
+#include "engine/world.h"
+#include "io/csv.h"
+
+namespace scarp {
+
+BenchResult run_benchmark(const BenchOptions& opt) {
+  if (opt.steps <= 0) throw InputError("--steps must be > 0");
+  if (!(opt.dt > 0)) throw InputError("--dt must be > 0");
+  if (opt.threads < 1) throw InputError("--threads must be >= 1");
+  const CsvTable t = read_csv(opt.bed_csv, {"x_m", "y_m", "r_m"});
+  World::Settings s;
+  s.g_level = opt.g_level;
+  s.fixed_dt = opt.dt;
+  s.threads = opt.threads;
+  s.skin = 0.3e-3;  // as the LAMMPS deck's neighbor skin
+  World w(s);
+  BallMaterial mat;
+  mat.density = 1850;
+  mat.kn = 2.0e7;          // ball stiffness: contact Kn = 1e7 in series
+  mat.ks = 2.0e7 / 3.0;    // contact Ks = Kn / 3
+  mat.mu = 0.73;
+  mat.alpha = 0.7;
+  const std::size_t cx = t.column("x_m"), cy = t.column("y_m"), cr = t.column("r_m");
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const auto& row = t.rows[k];
+    if (!(row[cr] > 0))
+      throw InputError(t.path + ":" + std::to_string(t.line_of_row[k]) + ": radius must be > 0");
+    w.add_ball(row[cx], row[cy], row[cr], mat);
+  }
+  // Walls: floor y = 0 and sides x = +-0.5; wall kn = ball kn so the contact is 2e7 N/m in
+  // series with 6e12 ~ the README's 2e7 (we use the 6e12 wall in series, as PFC does).
+  Wall floor{-0.5, 0.0, 0.5, 0.0};
+  floor.mu = 0.0;
+  w.add_wall(floor);
+  w.add_wall(Wall{-0.5, 0.0, -0.5, 0.45});
+  w.add_wall(Wall{0.5, 0.45, 0.5, 0.0});
+  w.step(1);  // build lists outside the timed loop, as LAMMPS's setup is not timed
+  const auto t0 = std::chrono::steady_clock::now();
+  w.step(opt.steps - 1);
+  const auto t1 = std::chrono::steady_clock::now();
+  BenchResult r;
+  r.particles = w.size();
+  r.steps = opt.steps;
+  r.threads = opt.threads;
+  r.seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.particle_steps_per_s =
+      static_cast<double>(r.particles) * static_cast<double>(opt.steps - 1) / r.seconds;
+  const Diagnostics d = w.diagnostics();
+  r.mean_contacts = d.coordination;
+  r.unbalanced_ratio = d.unbalanced_ratio;
+  r.rebuilds = w.rebuild_count();
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  r.peak_rss_bytes_per_particle =
+      static_cast<double>(ru.ru_maxrss) * 1024.0 / static_cast<double>(r.particles);
+  return r;
+}
+
+std::string to_json(const BenchResult& r) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "{\"particles\": " << r.particles << ", \"steps\": " << r.steps
+    << ", \"threads\": " << r.threads << ", \"seconds\": " << r.seconds
+    << ", \"particle_steps_per_s\": " << r.particle_steps_per_s
+    << ", \"mean_contacts\": " << r.mean_contacts
+    << ", \"peak_rss_bytes_per_particle\": " << r.peak_rss_bytes_per_particle
+    << ", \"rebuilds\": " << r.rebuilds << ", \"unbalanced_ratio\": " << r.unbalanced_ratio << "}";
+  return o.str();
+}
+
+}  // namespace scarp

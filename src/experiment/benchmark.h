@@ -1,0 +1,34 @@
+// The shared benchmark (../shared/bench/README.md): a settled bed of ~30k disks in a 1 m box,
+// gravity switched to 80 g, a fixed number of steps at a fixed time step.  Only the stepping
+// loop is timed.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+namespace scarp {
+
+struct BenchOptions {
+  std::string bed_csv;      // columns x_m,y_m,r_m
+  long steps = 20000;
+  double dt = 2.0e-6;       // s
+  double g_level = 80.0;
+  int threads = 1;
+};
+
+struct BenchResult {
+  std::size_t particles = 0;
+  long steps = 0;
+  int threads = 0;
+  double seconds = 0;               // wall time of the stepping loop
+  double particle_steps_per_s = 0;
+  double mean_contacts = 0;         // mean contacts per disk at the end
+  double peak_rss_bytes_per_particle = 0;
+  long rebuilds = 0;
+  double unbalanced_ratio = 0;
+};
+
+BenchResult run_benchmark(const BenchOptions& opt);
+std::string to_json(const BenchResult& r);
+
+}  // namespace scarp
