@@ -1,0 +1,41 @@
+// The experiment file: TOML in, ExperimentConfig out, strictly.
+//
+// Tables [specimen] [contact] [consolidation] [calibration] [fault] [output] plus the top-level
+// keys name and threads; each key is the name of the struct field it sets (experiment.h) and
+// every key is optional (the default is the reference study's value).  Everything is validated
+// before any work starts: an unknown key (with the nearest valid key suggested), a wrong type,
+// a value out of range or inconsistent with another, or a TOML syntax error is an InputError
+// whose message has one line per problem, each `file:line:column: what is wrong; what to do`.
+// The keys, units and ranges are documented in docs/experiment-file.md.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "config/experiment.h"
+
+namespace scarp {
+
+// Reads and validates an experiment file; source_path of the result is `path`.  Also checks
+// that the optional measured-data files it names can be opened.  Throws InputError.
+ExperimentConfig load_experiment(const std::string& path);
+
+// Parses and validates TOML text; `name` is the file name used in messages (and stored as
+// source_path).  Touches no file.  Throws InputError.
+ExperimentConfig parse_experiment(std::string_view toml, const std::string& name);
+
+// Validates a configuration built in code (or edited after loading, e.g. by a command-line
+// override) with the same rules; `name` prefixes the messages.  Throws InputError.
+void validate_experiment(const ExperimentConfig& config, const std::string& name = "<config>");
+
+// The full resolved configuration as TOML: every key, in the documented order, numbers in
+// round-trip precision, so parse_experiment(dump_experiment(c), ...) gives back c (except
+// source_path, written as a comment).  Used in the run log and to compare experiments.
+std::string dump_experiment(const ExperimentConfig& config);
+
+// A hash (16 hex digits) of the physics-relevant settings: every table except [output], and
+// not name, threads or source_path (results do not depend on them: runs are bit-identical for
+// any thread count).  Two configurations with the same fingerprint produce the same results.
+std::string fingerprint(const ExperimentConfig& config);
+
+}  // namespace scarp

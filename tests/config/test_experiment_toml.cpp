@@ -1,0 +1,361 @@
+// The experiment file: strict parsing, one-line messages with file:line:column, dump round trip,
+// fingerprint.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+
+using namespace scarp;
+
+namespace {
+
+// The InputError message of parsing `toml` (fails the test if it parses).
+std::string error_of(const std::string& toml) {
+  try {
+    parse_experiment(toml, "exp.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError for:\n" << toml;
+  return "";
+}
+
+bool one_line(const std::string& s) { return s.find('\n') == std::string::npos; }
+
+}  // namespace
+
+TEST(ExperimentToml, EmptyFileGivesTheDefaults) {
+  const ExperimentConfig c = parse_experiment("", "empty.toml");
+  const ExperimentConfig d;
+  EXPECT_EQ(c.source_path, "empty.toml");
+  const auto body = [](const std::string& t) { return t.substr(t.find("\nname = ")); };
+  EXPECT_EQ(body(dump_experiment(c)), body(dump_experiment(d)));
+  EXPECT_EQ(fingerprint(c), fingerprint(d));
+  EXPECT_NO_THROW(validate_experiment(d));
+}
+
+TEST(ExperimentToml, ReadsEveryKindOfValue) {
+  const ExperimentConfig c = parse_experiment(R"(
+name = "dip45"
+threads = 4
+[specimen]
+radii_m = [0.002, 0.001]
+count_fractions = [0.5, 0.5]
+layers = 60
+seed = 7
+[contact]
+stress_dependent = false
+kn0_N_m = 6000000        # an integer where a number is expected
+[fault]
+dip_deg = 45
+sense = "normal"
+g_levels = [1, 40.5]
+[output]
+dir = "out/dip45"
+vtk = false
+)",
+                                              "a.toml");
+  EXPECT_EQ(c.name, "dip45");
+  EXPECT_EQ(c.threads, 4);
+  EXPECT_EQ(c.specimen.radii_m, (std::vector<double>{0.002, 0.001}));
+  EXPECT_EQ(c.specimen.layers, 60);
+  EXPECT_EQ(c.specimen.seed, 7ul);
+  EXPECT_FALSE(c.contact.stress_dependent);
+  EXPECT_EQ(c.contact.kn0_N_m, 6e6);
+  EXPECT_EQ(c.fault.dip_deg, 45.0);
+  EXPECT_EQ(c.fault.sense, "normal");
+  EXPECT_EQ(c.fault.g_levels, (std::vector<double>{1, 40.5}));
+  EXPECT_EQ(c.output.dir, "out/dip45");
+  EXPECT_FALSE(c.output.vtk);
+  // untouched keys keep the paper's values
+  EXPECT_EQ(c.contact.friction, 0.73);
+  EXPECT_EQ(c.fault.throw_m, 0.050);
+}
+
+TEST(ExperimentToml, InlineAndDottedTablesWork) {
+  const ExperimentConfig c =
+      parse_experiment("fault = { dip_deg = 30 }\ncontact.friction = 0.5\n", "x.toml");
+  EXPECT_EQ(c.fault.dip_deg, 30.0);
+  EXPECT_EQ(c.contact.friction, 0.5);
+}
+
+TEST(ExperimentToml, UnknownKeySuggestsTheNearest) {
+  const std::string e = error_of("[fault]\ndip_deg = 60\n\n\n\n\n\n\n\n\n\ndip_degs = 45\n");
+  EXPECT_EQ(e, "exp.toml:12:1: unknown key 'fault.dip_degs' (did you mean 'dip_deg'?)");
+}
+
+TEST(ExperimentToml, UnknownKeyInTheWrongTable) {
+  const std::string e = error_of("[specimen]\nfriction = 0.5\n");
+  EXPECT_EQ(e,
+            "exp.toml:2:1: unknown key 'specimen.friction' (did you mean 'contact.friction'? it "
+            "belongs in [contact])");
+}
+
+TEST(ExperimentToml, UnknownTableSuggestsTheNearest) {
+  const std::string e = error_of("[faults]\ndip_deg = 60\n");
+  EXPECT_TRUE(one_line(e)) << e;
+  EXPECT_NE(e.find("exp.toml:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown table 'faults' (did you mean 'fault'?)"), std::string::npos) << e;
+}
+
+TEST(ExperimentToml, UnknownKeyFarFromAnyListsTheValidOnes) {
+  const std::string e = error_of("[output]\nzzzzzzzz = 1\n");
+  EXPECT_NE(e.find("unknown key 'output.zzzzzzzz' (valid keys in [output]: dir, vtk, figures"),
+            std::string::npos)
+      << e;
+}
+
+TEST(ExperimentToml, WrongTypeNamesTheKeyAndTheFix) {
+  const std::string e = error_of("[fault]\ndip_deg = \"sixty\"\n");
+  EXPECT_EQ(e,
+            "exp.toml:2:11: 'fault.dip_deg' must be a number (degrees), not a string; write e.g. "
+            "dip_deg = 60.0");
+}
+
+TEST(ExperimentToml, WrongTypeForOtherKinds) {
+  EXPECT_NE(error_of("[specimen]\nlayers = 50.5\n")
+                .find("'specimen.layers' must be an integer, not a floating-point number (50.5); "
+                      "write e.g. layers = 50"),
+            std::string::npos);
+  EXPECT_NE(error_of("[output]\nvtk = 1\n")
+                .find("exp.toml:2:7: 'output.vtk' must be true or false, not an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("[fault]\nsense = 1\n").find("'fault.sense' must be a string, not an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nradii_m = 0.001\n")
+                .find("'specimen.radii_m' must be an array of numbers (m), not a floating-point number"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nradii_m = [0.001, \"x\"]\n")
+                .find("exp.toml:2:19: 'specimen.radii_m[1]' must be a number (m), not a string"),
+            std::string::npos);
+  EXPECT_NE(error_of("fault = 3\n").find("'fault' must be a table ([fault]), not an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nseed = -1\n").find("'specimen.seed' = -1 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("[fault]\nthrow_m = nan\n").find("'fault.throw_m' must be a finite number"),
+            std::string::npos);
+}
+
+TEST(ExperimentToml, OutOfRange) {
+  const std::string e = error_of("[contact]\nlocal_damping = 1.5\n");
+  EXPECT_EQ(e,
+            "exp.toml:2:17: 'contact.local_damping' = 1.5 is out of range: must be >= 0 and < 1");
+  EXPECT_NE(error_of("[specimen]\nradii_m = [0.001, -0.002]\n")
+                .find("'specimen.radii_m[1]' = -0.002 is out of range: every value must be > 0 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nbox_left_m = 0.1\n")
+                .find("'specimen.box_left_m' = 0.1 is out of range: must be < 0 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nbox_right_m = -0.1\n")
+                .find("'specimen.box_right_m' = -0.1 is out of range: must be > 0 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nlayers = 0\n").find("'specimen.layers' = 0 is out of range: must be >= 1"),
+            std::string::npos);
+  EXPECT_NE(error_of("[fault]\nspeed_m_s = -1\n").find("'fault.speed_m_s' = -1 is out of range: must be >= 0 m/s"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\ncount_fractions = [1.2, -0.2, 0]\n")
+                .find("'specimen.count_fractions[0]' = 1.2 is out of range: every value must be >= 0 and <= 1"),
+            std::string::npos);
+}
+
+TEST(ExperimentToml, FractionsMustSumToOne) {
+  const std::string e = error_of("[specimen]\ncount_fractions = [0.7, 0.1, 0.1]\n");
+  EXPECT_EQ(e,
+            "exp.toml:2:19: 'specimen.count_fractions' sum to 0.9, not 1 (within 1e-9); adjust "
+            "them so they add up to exactly 1");
+}
+
+TEST(ExperimentToml, FractionsMustMatchTheRadii) {
+  const std::string e = error_of("[specimen]\ncount_fractions = [0.5, 0.5]\n");
+  EXPECT_EQ(e,
+            "exp.toml:2:19: 'specimen.count_fractions' has 2 values but 'specimen.radii_m' has 3; "
+            "give one count fraction per radius");
+}
+
+TEST(ExperimentToml, BadDip) {
+  EXPECT_EQ(error_of("[fault]\ndip_deg = 90\n"),
+            "exp.toml:2:11: 'fault.dip_deg' = 90 is out of range: must be > 0 and < 90 degrees");
+  EXPECT_EQ(error_of("[fault]\ndip_deg = 0\n"),
+            "exp.toml:2:11: 'fault.dip_deg' = 0 is out of range: must be > 0 and < 90 degrees");
+}
+
+TEST(ExperimentToml, NegativeThrow) {
+  EXPECT_EQ(error_of("[fault]\nthrow_m = -0.05\n"),
+            "exp.toml:2:11: 'fault.throw_m' = -0.05 is out of range: must be > 0 m");
+}
+
+TEST(ExperimentToml, GLevelBelowOne) {
+  EXPECT_EQ(error_of("[fault]\ng_levels = [1, 0.5, 80]\n"),
+            "exp.toml:2:12: 'fault.g_levels[1]' = 0.5 is out of range: every value must be >= 1 g");
+  EXPECT_NE(error_of("[consolidation]\ng_levels = [0, 10]\n")
+                .find("'consolidation.g_levels[0]' = 0 is out of range: every value must be >= 1 g"),
+            std::string::npos);
+  EXPECT_NE(error_of("[consolidation]\ng_levels = [1, 20, 10]\n")
+                .find("'consolidation.g_levels' must be strictly increasing"),
+            std::string::npos);
+  EXPECT_NE(error_of("[fault]\ng_levels = [1, 40, 40]\n").find("lists 40 twice"), std::string::npos);
+  EXPECT_NE(error_of("[fault]\ng_levels = []\n").find("'fault.g_levels' must not be empty"),
+            std::string::npos);
+}
+
+TEST(ExperimentToml, BadSenseSuggests) {
+  EXPECT_EQ(error_of("[fault]\nsense = \"revrse\"\n"),
+            "exp.toml:2:9: 'fault.sense' = 'revrse' is not valid: must be \"reverse\" or "
+            "\"normal\" (did you mean 'reverse'?)");
+}
+
+TEST(ExperimentToml, Consistency) {
+  EXPECT_NE(error_of("[fault]\nthrow_m = 0.02\n")
+                .find("'fault.snapshot_throws_m' has 0.03 m, beyond 'fault.throw_m' = 0.02 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("[fault]\nscan_x_min_m = 1.0\n")
+                .find("'fault.scan_x_min_m' = 1 m must be less than 'fault.scan_x_max_m' = 0.85 m"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nlayer_thickness_m = 0.002\n")
+                .find("is thinner than the largest disk"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nlayers = 5\n").find("cannot reach 'specimen.height_m'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\ndisks_per_layer = 100000\n").find("more than any packing can"),
+            std::string::npos);
+}
+
+TEST(ExperimentToml, SyntaxError) {
+  const std::string e = error_of("[fault]\ndip_deg = = 60\n");
+  EXPECT_TRUE(one_line(e)) << e;
+  EXPECT_EQ(e.rfind("exp.toml:2:", 0), 0u) << e;
+  EXPECT_NE(e.find("TOML syntax error: "), std::string::npos) << e;
+  const std::string dup = error_of("[fault]\ndip_deg = 60\ndip_deg = 45\n");
+  EXPECT_EQ(dup.rfind("exp.toml:3:", 0), 0u) << dup;
+  EXPECT_NE(dup.find("TOML syntax error"), std::string::npos) << dup;
+}
+
+TEST(ExperimentToml, SeveralProblemsOneLineEach) {
+  const std::string e = error_of("[fault]\ndip_deg = 100\nthrow_m = -1\n[contact]\nfricton = 0.7\n");
+  std::vector<std::string> lines;
+  std::size_t a = 0;
+  for (std::size_t b; (b = e.find('\n', a)) != std::string::npos; a = b + 1)
+    lines.push_back(e.substr(a, b - a));
+  lines.push_back(e.substr(a));
+  ASSERT_EQ(lines.size(), 3u) << e;
+  EXPECT_EQ(lines[0], "exp.toml:2:11: 'fault.dip_deg' = 100 is out of range: must be > 0 and < 90 degrees");
+  EXPECT_EQ(lines[1], "exp.toml:3:11: 'fault.throw_m' = -1 is out of range: must be > 0 m");
+  EXPECT_EQ(lines[2], "exp.toml:5:1: unknown key 'contact.fricton' (did you mean 'friction'?)");
+}
+
+TEST(ExperimentToml, ControlCharactersStayOnOneLine) {
+  const std::string e = error_of("[fault]\n\"a\\nb\" = 1\n");
+  EXPECT_TRUE(one_line(e)) << e;
+  EXPECT_NE(e.find("'fault.a\\x0ab'"), std::string::npos) << e;
+}
+
+TEST(ExperimentToml, DumpRoundTrips) {
+  ExperimentConfig c;
+  c.name = "with \"quotes\" and \\ and\nnewline";
+  c.threads = 3;
+  c.specimen.radii_m = {1.0 / 3.0 * 1e-3, 1.2e-3};
+  c.specimen.count_fractions = {0.25, 0.75};
+  c.specimen.seed = 123456789012345ul;
+  c.contact.kn0_N_m = 1234567.0;
+  c.contact.stress_dependent = false;
+  c.fault.dip_deg = 0.1 + 0.2;  // 0.30000000000000004
+  c.fault.snapshot_throws_m = {};
+  c.calibration.measured_csv = "data/settlement.csv";
+  c.output.checkpoint_every_s = 1e-300;
+  validate_experiment(c);
+  const std::string text = dump_experiment(c);
+  const ExperimentConfig r = parse_experiment(text, "dump.toml");
+  const auto body = [](const std::string& t) { return t.substr(t.find("\nname = ")); };
+  EXPECT_EQ(body(dump_experiment(r)), body(text));
+  EXPECT_EQ(r.name, c.name);
+  EXPECT_EQ(r.specimen.radii_m, c.specimen.radii_m);
+  EXPECT_EQ(r.specimen.seed, c.specimen.seed);
+  EXPECT_EQ(r.fault.dip_deg, c.fault.dip_deg);
+  EXPECT_EQ(r.output.checkpoint_every_s, c.output.checkpoint_every_s);
+  EXPECT_EQ(fingerprint(r), fingerprint(c));
+  // the dump writes floats as floats
+  EXPECT_NE(text.find("density_kg_m3 = 1850.0\n"), std::string::npos) << text;
+}
+
+TEST(ExperimentToml, FingerprintFollowsThePhysicsOnly) {
+  ExperimentConfig a, b;
+  EXPECT_EQ(fingerprint(a).size(), 16u);
+  b.threads = 8;
+  b.name = "other name";
+  b.output.dir = "elsewhere";
+  b.output.vtk = false;
+  b.source_path = "x.toml";
+  EXPECT_EQ(fingerprint(a), fingerprint(b));
+  b.fault.dip_deg = 45;
+  EXPECT_NE(fingerprint(a), fingerprint(b));
+  ExperimentConfig c;
+  c.specimen.seed = 1;
+  EXPECT_NE(fingerprint(a), fingerprint(c));
+}
+
+TEST(ExperimentToml, ValidateCatchesCodeBuiltConfigs) {
+  ExperimentConfig c;
+  c.fault.throw_m = 0;
+  try {
+    validate_experiment(c, "--throw");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--throw: 'fault.throw_m' = 0 is out of range: must be > 0 m");
+  }
+}
+
+TEST(ExperimentToml, LoadFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "scarp_test_load_experiment";
+  std::filesystem::create_directories(dir);
+  const std::string p = (dir / "exp.toml").string();
+  {
+    std::ofstream(p) << "name = \"file\"\n[fault]\ndip_deg = 45\n";
+  }
+  const ExperimentConfig c = load_experiment(p);
+  EXPECT_EQ(c.source_path, p);
+  EXPECT_EQ(c.fault.dip_deg, 45.0);
+  {
+    std::ofstream(p) << "[calibration]\nmeasured_csv = \"/nonexistent/settle.csv\"\n";
+  }
+  try {
+    load_experiment(p);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(p + ":2:16: 'calibration.measured_csv' = "
+                                              "'/nonexistent/settle.csv': cannot open the file",
+                                          0),
+              0u)
+        << e.what();
+  }
+  try {
+    load_experiment((dir / "missing.toml").string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.toml: cannot open the experiment file"),
+              std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ExperimentToml, DocumentationCoversEveryKey) {
+  std::ifstream f(std::string(SCARP_SOURCE_DIR) + "/docs/experiment-file.md");
+  ASSERT_TRUE(f) << "docs/experiment-file.md is missing";
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string doc = ss.str();
+  const std::string dump = dump_experiment(ExperimentConfig{});
+  std::istringstream in(dump);
+  std::string line;
+  int keys = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == '[') continue;
+    const std::string key = line.substr(0, line.find(' '));
+    EXPECT_NE(doc.find("`" + key + "`"), std::string::npos) << key << " is not documented";
+    ++keys;
+  }
+  EXPECT_GT(keys, 50);
+}
