@@ -177,12 +177,25 @@ struct Extremum {
 // Local extrema of the given sense (sense = +1: maxima of kappa > 0; -1: minima of kappa < 0)
 // of the valid curvature samples within [x_min, x_max] and below max_radius.
 std::vector<Extremum> extrema(const CurvatureProfile& c, int sense, const HingeOptions& o) {
-  std::vector<std::size_t> idx;  // valid samples in the window
+  // valid data range: a candidate's smoothing window must lie inside it
+  double first = kInf, last = -kInf;
   for (std::size_t k = 0; k < c.x_m.size(); ++k)
-    if (std::isfinite(c.curvature_1_m[k]) && c.x_m[k] >= o.x_min_m && c.x_m[k] <= o.x_max_m)
+    if (std::isfinite(c.y_m[k])) {
+      first = std::min(first, c.x_m[k]);
+      last = std::max(last, c.x_m[k]);
+    }
+  const double lo = std::max(o.x_min_m, first + o.half_width_m);
+  const double hi = std::min(o.x_max_m, last - o.half_width_m);
+  std::vector<std::size_t> idx;  // valid samples in the window
+  double kmax = 0.0;
+  for (std::size_t k = 0; k < c.x_m.size(); ++k)
+    if (std::isfinite(c.curvature_1_m[k]) && c.x_m[k] >= lo && c.x_m[k] <= hi) {
       idx.push_back(k);
+      kmax = std::max(kmax, std::fabs(c.curvature_1_m[k]));
+    }
   std::vector<Extremum> out;
-  const double kmin = o.max_radius_m > 0.0 ? 1.0 / o.max_radius_m : 0.0;  // 1/inf = 0
+  const double kmin = std::max(o.max_radius_m > 0.0 ? 1.0 / o.max_radius_m : 0.0,  // 1/inf = 0
+                               o.min_relative_strength * kmax);
   const std::size_t m = idx.size();
   for (std::size_t q = 0; q < m; ++q) {
     const std::size_t k = idx[q];

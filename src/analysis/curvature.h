@@ -18,11 +18,15 @@
 // Hinges (MODEL.md section 8, the paper's "points of minimum radius of curvature"): a
 // reverse-fault monocline of a marker layer is high on the hanging wall (x < 0) and low on
 // the footwall, so going toward +x it bends first concave down (the hanging-wall-side hinge)
-// then concave up (the footwall-side hinge).  find_hinges picks, among the local extrema of
-// kappa whose radius is below max_radius_m, the pair (concave-down at smaller x, concave-up at
-// larger x; the senses swap with left_hinge_concave_down = false, e.g. for a normal fault)
-// with the largest |kappa_1| + |kappa_2|, i.e. the two strongest curvature extrema of opposite
-// sign in the expected order.  Extrema positions are refined by a parabola through the three
+// then concave up (the footwall-side hinge).  find_hinges picks, among the candidate local
+// extrema of kappa, the pair (concave-down at smaller x, concave-up at larger x; the senses
+// swap with left_hinge_concave_down = false, e.g. for a normal fault) with the largest
+// |kappa_1| + |kappa_2|, i.e. the two strongest curvature extrema of opposite sign in the
+// expected order.  Candidates [decisions, for robustness]: only samples whose smoothing window
+// lies wholly inside the valid data (one-sided fits at the ends of a layer are noisy), inside
+// [x_min, x_max], with radius below max_radius_m and |kappa| >= min_relative_strength x the
+// largest |kappa| of the candidates' window (default 0.1: round-off and small wiggles on
+// straight parts never count).  Extrema positions are refined by a parabola through the three
 // samples around each.
 #pragma once
 
@@ -91,6 +95,7 @@ struct HingeOptions {
   double x_max_m = kInf;
   double max_radius_m = kInf;    // count an extremum only if its radius is below (<=0: any)
   double min_separation_m = 0.0; // the two hinges at least this far apart in x
+  double min_relative_strength = 0.1;  // |kappa| >= this x max |kappa| in the window
   bool left_hinge_concave_down = true;  // reverse fault, hanging wall on x < 0
 };
 

@@ -52,6 +52,16 @@ DistortionZone distortion_zone(std::span<const LayerHinges> layers,
     z.mean_width_m = s / static_cast<double>(z.levels.size());
     z.max_width_m = mx;
   }
+  double sb = 0;
+  std::size_t nb = 0;
+  for (ZoneLevel& v : z.levels) {
+    v.band_width_m = zone_width_at(z, v.centre_y_m);
+    if (std::isfinite(v.band_width_m)) {
+      sb += v.band_width_m;
+      ++nb;
+    }
+  }
+  if (nb) z.mean_band_width_m = sb / static_cast<double>(nb);
   const std::size_t k = std::min(top_layers_for_dip, z.levels.size());
   if (k >= 2) {
     std::vector<double> xs, ys;

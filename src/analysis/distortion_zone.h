@@ -8,6 +8,11 @@
 // two hinges (>= 0 by construction: the footwall-side hinge lies at larger x); centre = the
 // midpoint of the two hinges.  Between layers, the bounds are the polylines through the hinges
 // ordered by elevation and bound_x_at / zone_width_at interpolate them linearly in y.
+// The two hinges of one layer are at different elevations (the hanging-wall one is uplifted,
+// by up to the throw), so besides the layer's hinge-to-hinge width each level also reports
+// band_width = zone_width_at(centre_y), the horizontal distance between the two bound
+// polylines at one elevation; for straight parallel bounds of dip theta whose hinges on a layer
+// are W apart horizontally and u apart vertically, band_width = W + u / tan(theta).
 //
 // Near-surface dip of the rupture [decision]: the straight line x = a + b y fitted by least
 // squares through the zone centres of the top k layers (default 3; k = 2 is the line through
@@ -50,16 +55,18 @@ struct ZoneLevel {
   double elevation_m = kNaN;
   double upper_x_m = kNaN, upper_y_m = kNaN;  // hanging-wall-side hinge
   double lower_x_m = kNaN, lower_y_m = kNaN;  // footwall-side hinge
-  double width_m = kNaN;                      // lower_x - upper_x
+  double width_m = kNaN;                      // lower_x - upper_x (hinge to hinge)
   double centre_x_m = kNaN, centre_y_m = kNaN;
+  double band_width_m = kNaN;                 // zone_width_at(centre_y) (NaN outside)
 };
 
 struct DistortionZone {
   std::vector<ZoneLevel> levels;      // layers with both hinges, ascending elevation
   double near_surface_dip_deg = kNaN; // see the header comment
   LineXofY near_surface_line;         // the fitted line x = a + b y
-  double mean_width_m = kNaN;         // mean of the levels' widths
+  double mean_width_m = kNaN;         // mean of the levels' width_m
   double max_width_m = kNaN;
+  double mean_band_width_m = kNaN;    // mean of the finite band_width_m
 };
 
 // The hinges of every layer: each current shape's gaps of up to max_gap_m are filled (linear
