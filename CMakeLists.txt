@@ -31,8 +31,9 @@ find_package(ZLIB REQUIRED)
 add_library(scarp_flags INTERFACE)
 target_compile_options(scarp_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${SCARP_WERROR}>:-Werror>)
-# Release: fast but IEEE-exact (no -ffast-math): bit-identical results are a requirement.
-target_compile_options(scarp_flags INTERFACE $<$<CONFIG:Release>:-O3 -march=x86-64-v2 -fno-math-errno>)
+# IEEE-exact arithmetic everywhere (no -ffast-math, no FMA contraction): the scalar and AVX2
+# kernels, and every thread count, must give bit-identical results.
+target_compile_options(scarp_flags INTERFACE -ffp-contract=off $<$<CONFIG:Release>:-O3 -march=x86-64-v2 -fno-math-errno>)
 if(SCARP_SANITIZE)
   target_compile_options(scarp_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
@@ -64,7 +65,7 @@ scarp_module(engine DEPS OpenMP::OpenMP_CXX)
 scarp_module(io DEPS scarp_engine ZLIB::ZLIB)
 scarp_module(config DEPS scarp_engine tomlplusplus::tomlplusplus)
 scarp_module(analysis DEPS scarp_engine)
-scarp_module(output DEPS scarp_analysis PkgConfig::CAIRO)
+scarp_module(output DEPS scarp_analysis scarp_io PkgConfig::CAIRO)
 scarp_module(experiment DEPS scarp_engine scarp_io scarp_config scarp_analysis scarp_output)
 target_compile_definitions(scarp_experiment PUBLIC SCARP_VERSION="${PROJECT_VERSION}")
 

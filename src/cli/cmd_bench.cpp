@@ -18,6 +18,7 @@ void register_bench(CLI::App& app) {
   c->add_option("--dt", opt->dt, "time step, s")->capture_default_str();
   c->add_option("--g-level", opt->g_level, "gravity as a multiple of 9.81 m/s^2")->capture_default_str();
   c->add_option("--threads", opt->threads, "OpenMP threads")->capture_default_str();
+  c->add_option("--skin", opt->skin, "Verlet-list skin, m")->capture_default_str();
   c->add_flag("--json", *json, "print one JSON object");
   c->callback([opt, json] {
     const BenchResult r = run_benchmark(*opt);
@@ -32,6 +33,7 @@ void register_bench(CLI::App& app) {
       std::printf("mean contacts/disk   %.3f\n", r.mean_contacts);
       std::printf("peak RSS / particle  %.0f B\n", r.peak_rss_bytes_per_particle);
       std::printf("list rebuilds        %ld\n", r.rebuilds);
+      std::printf("candidate pairs      %zu (cross %zu)\n", r.candidate_pairs, r.cross_pairs);
       std::printf("unbalanced ratio     %.3g\n", r.unbalanced_ratio);
     }
   });

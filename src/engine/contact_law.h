@@ -47,8 +47,11 @@ SCARP_HD inline double sign0(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 
 
 // PFC local damping on one degree of freedom: F_d = -alpha |F| sign(v), F the unbalanced force.
 // Returns F + F_d.
+// Written with copysign and a select (equal to f - alpha |f| sign0(v) bit for bit) so that it
+// compiles without branches.
 SCARP_HD inline double locally_damped(double f, double v, double alpha) {
-  return f - alpha * std::fabs(f) * sign0(v);
+  const double d = std::copysign(alpha * std::fabs(f), v);
+  return f - (v == 0.0 ? 0.0 : d);
 }
 
 // Critical time step of one degree of freedom (mass or inertia m on summed stiffness k).

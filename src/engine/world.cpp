@@ -15,15 +15,6 @@
 
 namespace scarp {
 
-namespace {
-
-// Reductions are summed per fixed block of this many items, then over blocks in order, so the
-// result does not depend on how many threads ran the blocks.
-constexpr std::size_t kBlock = 4096;
-
-std::size_t blocks_of(std::size_t n) { return (n + kBlock - 1) / kBlock; }
-
-}  // namespace
 
 int World::nthreads() const {
   return settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
@@ -59,6 +50,7 @@ std::size_t World::add_ball(double x, double y, double r, const BallMaterial& ma
   id_.push_back(id);
   xref_.push_back(x);
   yref_.push_back(y);
+  hot_dirty_ = true;
   lists_dirty_ = true;
   dt_dirty_ = true;
   return x_.size() - 1;
@@ -87,8 +79,8 @@ void World::set_group_velocity(int group, double vx, double vy) {
 void World::set_ball_stiffness(std::size_t i, double kn, double ks) {
   kn_[i] = kn;
   ks_[i] = ks;
-  params_dirty_ = true;
   dt_dirty_ = true;
+  params_dirty_ = true;
 }
 
 void World::set_ball_friction(std::size_t i, double mu) {
@@ -100,14 +92,23 @@ void World::set_ball_velocity(std::size_t i, double vx, double vy, double w) {
   vx_[i] = vx;
   vy_[i] = vy;
   w_[i] = w;
+  hot_dirty_ = true;
+}
+
+void World::refresh_hot() {
+  const std::size_t n = size();
+  hot_.resize(n);
+  acc_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    hot_[i] = kernel::Hot{x_[i], y_[i], vx_[i], vy_[i], w_[i], r_[i], 0.0, 0.0};
+    acc_[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};
+  }
+  hot_dirty_ = false;
 }
 
 void World::set_ball_damping(std::size_t i, double alpha) { alpha_[i] = alpha; }
 
-void World::set_wall_friction(std::size_t w, double mu) {
-  walls_[w].mu = mu;
-  params_dirty_ = true;
-}
+void World::set_wall_friction(std::size_t w, double mu) { walls_[w].mu = mu; }
 
 void World::remove_balls(const std::vector<char>& remove) {
   const std::size_t n = size();
@@ -126,25 +127,36 @@ void World::remove_balls(const std::vector<char>& remove) {
   compact(fx_), compact(fy_), compact(tq_), compact(r_), compact(m_), compact(inv_m_);
   compact(inv_i_), compact(kn_), compact(ks_), compact(mu_), compact(alpha_), compact(rho_);
   compact(tag_), compact(id_), compact(xref_), compact(yref_);
+  hot_dirty_ = true;
 
-  // Keep the history of surviving pairs, renumbered; the map is monotonic, so rows stay ordered.
-  std::vector<int> npi, npj;
+  // Keep the shear history of surviving pairs, renumbered, as one row per ball (internal and
+  // cross merged); the rebuild below looks history up by (i, j) in these rows.
+  std::vector<int> npj;
   std::vector<double> nfs;
   std::vector<std::size_t> nrow(m + 1, 0);
-  for (std::size_t k = 0; k < pi_.size(); ++k) {
-    const int a = map[pi_[k]], b = map[pj_[k]];
-    if (a < 0 || b < 0 || pfs_[k] == 0.0) continue;
-    npi.push_back(a);
-    npj.push_back(b);
-    nfs.push_back(pfs_[k]);
-    ++nrow[a + 1];
+  if (prow_.size() == n + 1 && crow_.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (map[i] < 0) continue;
+      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k)
+        if (map[pj_[k]] >= 0 && pfs_[k] != 0.0) {
+          npj.push_back(map[pj_[k]]);
+          nfs.push_back(pfs_[k]);
+          ++nrow[map[i] + 1];
+        }
+      for (std::size_t k = crow_[i]; k < crow_[i + 1]; ++k)
+        if (map[cj_[k]] >= 0 && cfs_[k] != 0.0) {
+          npj.push_back(map[cj_[k]]);
+          nfs.push_back(cfs_[k]);
+          ++nrow[map[i] + 1];
+        }
+    }
   }
   for (std::size_t i = 0; i < m; ++i) nrow[i + 1] += nrow[i];
-  pi_ = std::move(npi);
   pj_ = std::move(npj);
   pfs_ = std::move(nfs);
   prow_ = std::move(nrow);
-  // Ball-wall history, same treatment.
+  crow_.assign(m + 1, 0);
+  ci_.clear(), cj_.clear(), cfs_.clear();
   std::vector<std::size_t> nwrow(m + 1, 0);
   std::vector<int> nww;
   std::vector<double> nwfs;
@@ -168,36 +180,46 @@ void World::remove_balls(const std::vector<char>& remove) {
 
 // ---------------------------------------------------------------------------------------------
 // Neighbour lists: a cell grid of side 2 r_max + skin bins the balls (counting sort, O(N));
-// each ball's row holds its candidates j > i within r_i + r_j + skin, sorted by j.  Lists are
-// rebuilt only when some ball has moved more than skin/2 (or a ball plus a wall more than
-// skin) since the last build.  Shear history moves from the old rows to the new ones by a
-// search of the (short) old row of the same ball.
+// each ball's row holds its candidates j > i within r_i + r_j + skin, sorted by j, split into
+// internal and cross pairs (see world.h).  Lists are rebuilt only when some ball has moved more
+// than skin/2 (or a ball plus a wall more than skin) since the last build.  Shear history moves
+// from the old rows to the new ones by a search of the (short) old rows of the same ball.
+namespace {
+
+template <class T>
+std::vector<T> take(std::vector<T>& v) {
+  std::vector<T> out;
+  out.swap(v);
+  return out;
+}
+
+}  // namespace
+
 void World::rebuild_lists() {
   const std::size_t n = size();
   const double skin = settings_.skin;
   ++rebuilds_;
 
-  // old lists, kept for the history transfer
-  std::vector<int> opj;
-  std::vector<double> ofs;
-  std::vector<std::size_t> orow;
-  opj.swap(pj_);
-  ofs.swap(pfs_);
-  orow.swap(prow_);
-  // balls appended since the last build have empty old rows
-  orow.resize(n + 1, orow.empty() ? 0 : orow.back());
-  std::vector<int> oww;
-  std::vector<double> owfs;
-  std::vector<std::size_t> owrow;
-  oww.swap(wwall_);
-  owfs.swap(wfs_);
-  owrow.swap(wrow_);
-  owrow.resize(n + 1, owrow.empty() ? 0 : owrow.back());
+  // old lists, kept for the history transfer (rows of balls appended since are empty)
+  auto grow = [n](std::vector<std::size_t>& row) { row.resize(n + 1, row.empty() ? 0 : row.back()); };
+  std::vector<int> opj = take(pj_), ocj = take(cj_), oww = take(wwall_);
+  std::vector<double> ofs = take(pfs_), ocfs = take(cfs_), owfs = take(wfs_);
+  std::vector<std::size_t> oprow = take(prow_), ocrow = take(crow_), owrow = take(wrow_);
+  grow(oprow), grow(ocrow), grow(owrow);
 
-  std::vector<std::size_t> row(n + 1, 0);
-  std::vector<std::size_t> wrow(n + 1, 0);
-  std::vector<int> cand_j;
+  part_.resize(kPartitions + 1);
+  for (std::size_t p = 0; p <= kPartitions; ++p) part_[p] = p * n / kPartitions;
+  auto part_of = [&](std::size_t i) {
+    std::size_t p = i * kPartitions / (n > 0 ? n : 1);
+    while (p > 0 && part_[p] > i) --p;
+    while (part_[p + 1] <= i) ++p;
+    return p;
+  };
+
+  std::vector<std::size_t> row(n + 1, 0), wrow(n + 1, 0);
+  std::vector<int> cand;
   std::vector<int> cand_w;
+  const int nt = nthreads();
 
   if (n > 0) {
     double xmin = x_[0], xmax = x_[0], ymin = y_[0], ymax = y_[0], rmax = 0;
@@ -229,8 +251,6 @@ void World::rebuild_lists() {
       std::vector<std::size_t> fill(cstart.begin(), cstart.end() - 1);
       for (std::size_t i = 0; i < n; ++i) items[fill[cell[i]]++] = static_cast<int>(i);
     }
-
-    // Pass 1 counts, pass 2 fills: each row is written by one thread only.
     auto visit = [&](std::size_t i, auto&& emit) {
       const std::size_t c = cell[i];
       const std::size_t cx = c % gx, cy = c / gx;
@@ -253,7 +273,7 @@ void World::rebuild_lists() {
       const double dx = x_[i] - cx, dy = y_[i] - cy, cut = r_[i] + skin;
       return dx * dx + dy * dy < cut * cut;
     };
-    const int nt = nthreads();
+    // Pass 1 counts, pass 2 fills: each row is written by one thread only.
 #pragma omp parallel for schedule(static) num_threads(nt)
     for (std::size_t i = 0; i < n; ++i) {
       std::size_t cnt = 0;
@@ -267,39 +287,62 @@ void World::rebuild_lists() {
       row[i + 1] += row[i];
       wrow[i + 1] += wrow[i];
     }
-    cand_j.resize(row[n]);
+    cand.resize(row[n]);
     cand_w.resize(wrow[n]);
 #pragma omp parallel for schedule(static) num_threads(nt)
     for (std::size_t i = 0; i < n; ++i) {
       std::size_t p = row[i];
-      visit(i, [&](std::size_t j) { cand_j[p++] = static_cast<int>(j); });
-      std::sort(cand_j.begin() + static_cast<std::ptrdiff_t>(row[i]),
-                cand_j.begin() + static_cast<std::ptrdiff_t>(row[i + 1]));
+      visit(i, [&](std::size_t j) { cand[p++] = static_cast<int>(j); });
+      std::sort(cand.begin() + static_cast<std::ptrdiff_t>(row[i]),
+                cand.begin() + static_cast<std::ptrdiff_t>(row[i + 1]));
       std::size_t q = wrow[i];
       for (std::size_t w = 0; w < walls_.size(); ++w)
         if (near_wall(i, w)) cand_w[q++] = static_cast<int>(w);
     }
   }
 
-  const std::size_t np = cand_j.size();
-  pi_.resize(np);
-  pj_ = std::move(cand_j);
-  pfs_.assign(np, 0.0);
-  prow_ = std::move(row);
-  const std::size_t nw = cand_w.size();
-  wwall_ = std::move(cand_w);
-  wfs_.assign(nw, 0.0);
+  // split rows into internal and cross pairs
+  prow_.assign(n + 1, 0);
+  crow_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t end = part_[part_of(i) + 1];
+    std::size_t internal = 0;
+    for (std::size_t e = row[i]; e < row[i + 1]; ++e) internal += static_cast<std::size_t>(cand[e]) < end;
+    prow_[i + 1] = prow_[i] + internal;
+    crow_[i + 1] = crow_[i] + (row[i + 1] - row[i] - internal);
+  }
+  pi_.resize(prow_[n]);
+  pj_.resize(prow_[n]);
+  pfs_.assign(prow_[n], 0.0);
+  cj_.resize(crow_[n]);
+  ci_.resize(crow_[n]);
+  cfs_.assign(crow_[n], 0.0);
   wrow_ = std::move(wrow);
-  const int nt = nthreads();
+  wwall_ = std::move(cand_w);
+  wfs_.assign(wwall_.size(), 0.0);
+
+  auto old_history = [&](std::size_t i, int j) {
+    for (std::size_t e = oprow[i]; e < oprow[i + 1]; ++e)
+      if (opj[e] == j) return ofs[e];
+    for (std::size_t e = ocrow[i]; e < ocrow[i + 1]; ++e)
+      if (ocj[e] == j) return ocfs[e];
+    return 0.0;
+  };
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) {
-      pi_[k] = static_cast<int>(i);
-      for (std::size_t e = orow[i]; e < orow[i + 1]; ++e)
-        if (opj[e] == pj_[k]) {
-          pfs_[k] = ofs[e];
-          break;
-        }
+    const std::size_t end = part_[part_of(i) + 1];
+    std::size_t p = prow_[i], c = crow_[i];
+    for (std::size_t e = row[i]; e < row[i + 1]; ++e) {
+      const int j = cand[e];
+      if (static_cast<std::size_t>(j) < end) {
+        pi_[p] = static_cast<int>(i);
+        pj_[p] = j;
+        pfs_[p++] = old_history(i, j);
+      } else {
+        cj_[c] = j;
+        ci_[c] = static_cast<int>(i);
+        cfs_[c++] = old_history(i, j);
+      }
     }
     for (std::size_t k = wrow_[i]; k < wrow_[i + 1]; ++k)
       for (std::size_t e = owrow[i]; e < owrow[i + 1]; ++e)
@@ -310,31 +353,10 @@ void World::rebuild_lists() {
     xref_[i] = x_[i];
     yref_[i] = y_[i];
   }
-  pfn_.assign(np, 0.0);
-  pfx_.assign(np, 0.0);
-  pfy_.assign(np, 0.0);
-  pt_.assign(2 * np, 0.0);
-  wfn_.assign(nw, 0.0);
-  wfx_.assign(nw, 0.0);
-  wfy_.assign(nw, 0.0);
-
-  // Gather adjacency: every ball's entries in ascending pair index (serial fill keeps order).
-  adj_off_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    ++adj_off_[pi_[k] + 1];
-    ++adj_off_[pj_[k] + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) adj_off_[i + 1] += adj_off_[i];
-  adj_.resize(2 * np);
-  {
-    std::vector<std::size_t> fill(adj_off_.begin(), adj_off_.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) {
-      adj_[fill[pi_[k]]++] = static_cast<std::uint32_t>(2 * k);
-      adj_[fill[pj_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-    }
-  }
-  if (2 * np > std::numeric_limits<std::uint32_t>::max())
-    throw std::runtime_error("too many contact pairs for 32-bit adjacency");
+  build_cross_adjacency();
+  wfn_.assign(wwall_.size(), 0.0);
+  wfx_.assign(wwall_.size(), 0.0);
+  wfy_.assign(wwall_.size(), 0.0);
   max_disp2_ = 0;
   std::fill(wall_disp_.begin(), wall_disp_.end(), 0.0);
   lists_dirty_ = false;
@@ -342,32 +364,27 @@ void World::rebuild_lists() {
   dt_dirty_ = true;
 }
 
-void World::refresh_pair_params() {
-  const std::size_t np = pi_.size(), nw = wwall_.size();
-  pkn_.resize(np);
-  pks_.resize(np);
-  pmu_.resize(np);
-  wkn_.resize(nw);
-  wks_.resize(nw);
-  wmu_.resize(nw);
-  const int nt = nthreads();
-#pragma omp parallel for schedule(static) num_threads(nt)
-  for (std::size_t k = 0; k < np; ++k) {
-    const int i = pi_[k], j = pj_[k];
-    pkn_[k] = law::series(kn_[i], kn_[j]);
-    pks_[k] = law::series(ks_[i], ks_[j]);
-    pmu_[k] = law::pair_friction(mu_[i], mu_[j]);
+// Gather adjacency of the cross pairs: every ball's entries in ascending pair index.
+void World::build_cross_adjacency() {
+  const std::size_t n = size(), nc = cj_.size();
+  if (2 * nc > std::numeric_limits<std::uint32_t>::max())
+    throw std::runtime_error("too many cross pairs for 32-bit adjacency");
+  cadj_off_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < nc; ++k) {
+    ++cadj_off_[ci_[k] + 1];
+    ++cadj_off_[cj_[k] + 1];
   }
-  const std::size_t n = size();
-#pragma omp parallel for schedule(static) num_threads(nt)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
-      const Wall& wl = walls_[wwall_[e]];
-      wkn_[e] = law::series(kn_[i], wl.kn);
-      wks_[e] = law::series(ks_[i], wl.ks);
-      wmu_[e] = law::pair_friction(mu_[i], wl.mu);
-    }
-  params_dirty_ = false;
+  for (std::size_t i = 0; i < n; ++i) cadj_off_[i + 1] += cadj_off_[i];
+  cadj_.resize(2 * nc);
+  std::vector<std::size_t> fill(cadj_off_.begin(), cadj_off_.end() - 1);
+  for (std::size_t k = 0; k < nc; ++k) {
+    cadj_[fill[ci_[k]]++] = static_cast<std::uint32_t>(2 * k);
+    cadj_[fill[cj_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+  cfx_.assign(nc, 0.0);
+  cfy_.assign(nc, 0.0);
+  cti_.assign(nc, 0.0);
+  ctj_.assign(nc, 0.0);
 }
 
 void World::ensure_lists() {
@@ -381,46 +398,83 @@ void World::ensure_lists() {
   if (params_dirty_) refresh_pair_params();
 }
 
+// Contact stiffness (the balls' in series) and friction (the smaller) of every candidate pair,
+// cached because they change only when ball properties do.
+void World::refresh_pair_params() {
+  const std::size_t n = size();
+  pkn_.resize(pj_.size()), pks_.resize(pj_.size()), pmu_.resize(pj_.size());
+  ckn_.resize(cj_.size()), cks_.resize(cj_.size()), cmu_.resize(cj_.size());
+  const int nt = nthreads();
+#pragma omp parallel num_threads(nt)
+  {
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) {
+        const int j = pj_[k];
+        pkn_[k] = law::series(kn_[i], kn_[j]);
+        pks_[k] = law::series(ks_[i], ks_[j]);
+        pmu_[k] = law::pair_friction(mu_[i], mu_[j]);
+      }
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < cj_.size(); ++k) {
+      const int i = ci_[k], j = cj_[k];
+      ckn_[k] = law::series(kn_[i], kn_[j]);
+      cks_[k] = law::series(ks_[i], ks_[j]);
+      cmu_[k] = law::pair_friction(mu_[i], mu_[j]);
+    }
+  }
+  params_dirty_ = false;
+}
+
+// Calls f(i, j, nx, ny, overlap, fs) for every touching ball-ball pair (internal, then cross),
+// at the current positions.
+template <class F>
+void World::for_each_touching_pair(F&& f) const {
+  const std::size_t n = size();
+  if (prow_.size() != n + 1 || crow_.size() != n + 1) return;
+  auto one = [&](std::size_t i, int j, double fs) {
+    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= rs * rs || d2 == 0.0) return;
+    const double d = std::sqrt(d2);
+    f(i, static_cast<std::size_t>(j), dx / d, dy / d, rs - d, fs);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) one(i, pj_[k], pfs_[k]);
+  for (std::size_t k = 0; k < cj_.size(); ++k) one(static_cast<std::size_t>(ci_[k]), cj_[k], cfs_[k]);
+}
+
 // Automatic step (PFC): per ball, sqrt(m / k_tran) and sqrt(I / k_rot) with the summed
 // stiffness of its touching contacts (a ball with none uses its own kn, ks), the minimum over
-// balls, times the safety factor.  min is exact, so this is thread-count independent.
+// balls, times the safety factor.  Touching is decided from the geometry, so the step is right
+// just after a rebuild too; min is exact, so this is thread-count independent.
 void World::refresh_dt() {
   ensure_lists();
   const std::size_t n = size();
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  for_each_touching_pair([&](std::size_t i, std::size_t j, double, double, double, double) {
+    const double kn = law::series(kn_[i], kn_[j]), ks = law::series(ks_[i], ks_[j]);
+    kt[i] += kn, kt[j] += kn, kr[i] += ks, kr[j] += ks;
+  });
   double dtmin = std::numeric_limits<double>::infinity();
-  const int nt = nthreads();
-#pragma omp parallel for schedule(static) num_threads(nt) reduction(min : dtmin)
   for (std::size_t i = 0; i < n; ++i) {
     if (inv_m_[i] == 0.0) continue;
-    double kt = 0, kr = 0;
-    // touching is decided from the geometry, so the step is right just after a rebuild too
-    for (std::size_t e = adj_off_[i]; e < adj_off_[i + 1]; ++e) {
-      const std::size_t k = adj_[e] >> 1;
-      const int a = pi_[k], b = pj_[k];
-      const double dx = x_[b] - x_[a], dy = y_[b] - y_[a], rs = r_[a] + r_[b];
-      if (dx * dx + dy * dy < rs * rs) {
-        kt += pkn_[k];
-        kr += pks_[k];
-      }
-    }
     for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
       const Wall& wl = walls_[wwall_[e]];
       double cx, cy;
       law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, x_[i], y_[i], cx, cy);
       const double dx = x_[i] - cx, dy = y_[i] - cy;
       if (dx * dx + dy * dy < r_[i] * r_[i]) {
-        kt += wkn_[e];
-        kr += wks_[e];
+        kt[i] += law::series(kn_[i], wl.kn);
+        kr[i] += law::series(ks_[i], wl.ks);
       }
     }
-    if (kt == 0.0) {
-      kt = kn_[i];
-      kr = ks_[i];
+    if (kt[i] == 0.0) {
+      kt[i] = kn_[i];
+      kr[i] = ks_[i];
     }
-    const double m = m_[i];
-    const double inertia = 1.0 / inv_i_[i];
-    const double d1 = law::critical_step(m, kt);
-    const double d2 = law::critical_step(inertia, kr * r_[i] * r_[i]);
+    const double d1 = law::critical_step(m_[i], kt[i]);
+    const double d2 = law::critical_step(1.0 / inv_i_[i], kr[i] * r_[i] * r_[i]);
     dtmin = std::min(dtmin, std::min(d1, d2));
   }
   dt_ = std::isfinite(dtmin) ? settings_.dt_safety * dtmin : 1e-6;
@@ -436,84 +490,106 @@ double World::dt() {
 
 // ---------------------------------------------------------------------------------------------
 // One PFC cycle: contact forces from x(t) and v(t - dt/2), then the law of motion.
+
 void World::step(long nsteps) {
   const int nt = nthreads();
   for (long s = 0; s < nsteps; ++s) {
     ensure_lists();
     const double h = dt();
     const std::size_t n = size();
-    const std::size_t np = pi_.size();
+    const std::size_t nc = cj_.size();
     const double gy = -settings_.g_level * settings_.g0;
+
+    if (hot_dirty_ || hot_.size() != n) refresh_hot();
+    kernel::Hot* __restrict HOT = hot_.data();
+    kernel::Acc* __restrict ACC = acc_.data();
+    double* __restrict VX = vx_.data();
+    double* __restrict VY = vy_.data();
+    double* __restrict W = w_.data();
+    double* __restrict FX = fx_.data();
+    double* __restrict FY = fy_.data();
+    double* __restrict TQ = tq_.data();
+    const double* __restrict R = r_.data();
+    const double* __restrict CFX = cfx_.data();
+    const double* __restrict CFY = cfy_.data();
+    const std::size_t* __restrict CAO = cadj_off_.data();
+    const std::uint32_t* __restrict CA = cadj_.data();
+    const kernel::PairList internal{pi_.data(), pj_.data(), pkn_.data(), pks_.data(), pmu_.data(),
+                                    pfs_.data()};
+    const kernel::PairList cross{ci_.data(), cj_.data(), ckn_.data(), cks_.data(), cmu_.data(),
+                                 cfs_.data()};
+    const bool avx2 = kind_ == kernel::Kind::avx2;
+    constexpr std::size_t kCrossBlock = 256;
+    const std::size_t ncb = (nc + kCrossBlock - 1) / kCrossBlock;
 
     double maxd2 = 0;
 #pragma omp parallel num_threads(nt)
     {
-      // --- pair loop: each pair writes only its own slots ---
+      // --- internal pairs: one thread per index range, forces added straight into balls ---
+#pragma omp for schedule(static) nowait
+      for (std::size_t p = 0; p < kPartitions; ++p) {
+        // (the accumulators were zeroed by the ball loop of the previous step)
+        const std::size_t b = part_[p], e = part_[p + 1];
+        if (avx2)
+          kernel::accumulate_pairs_avx2(HOT, ACC, internal, prow_[b], prow_[e], h);
+        else
+          kernel::accumulate_pairs_scalar(HOT, ACC, internal, prow_[b], prow_[e], h);
+      }
+      // --- cross pairs: each writes its own slots ---
 #pragma omp for schedule(static)
-      for (std::size_t k = 0; k < np; ++k) {
-        const int i = pi_[k], j = pj_[k];
-        const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
-        const double rsum = r_[i] + r_[j];
-        const double d2 = dx * dx + dy * dy;
-        if (d2 >= rsum * rsum || d2 == 0.0) {
-          pfs_[k] = 0.0;
-          pfn_[k] = 0.0;
-          pfx_[k] = 0.0;
-          pfy_[k] = 0.0;
-          pt_[2 * k] = 0.0;
-          pt_[2 * k + 1] = 0.0;
-          continue;
-        }
-        const double d = std::sqrt(d2);
-        const double nx = dx / d, ny = dy / d;
-        const double ov = rsum - d;
-        const double ai = r_[i] - 0.5 * ov, aj = r_[j] - 0.5 * ov;
-        const double fn = law::normal_force(pkn_[k], ov);
-        // tangential relative velocity of j's contact point with respect to i's, along t
-        const double vt = (vx_[j] - vx_[i]) * -ny + (vy_[j] - vy_[i]) * nx - w_[j] * aj -
-                          w_[i] * ai;
-        const double fs = law::shear_force(pfs_[k], pks_[k], vt * h, pmu_[k], fn);
-        pfs_[k] = fs;
-        pfn_[k] = fn;
-        pfx_[k] = fn * nx - fs * ny;
-        pfy_[k] = fn * ny + fs * nx;
-        pt_[2 * k] = -ai * fs;
-        pt_[2 * k + 1] = -aj * fs;
+      for (std::size_t cb = 0; cb < ncb; ++cb) {
+        const std::size_t k0 = cb * kCrossBlock, k1 = std::min(nc, k0 + kCrossBlock);
+        kernel::store_pairs_scalar(HOT, cross, k0, k1, h, cfx_.data(), cfy_.data(), cti_.data(),
+                                   ctj_.data());
       }
 
-      // --- ball loop: gather in ascending pair order, walls, gravity, damping, motion ---
+      // --- ball loop: cross gather in ascending pair order, walls, gravity, damping, motion ---
+      const double* __restrict CTI = cti_.data();
+      const double* __restrict CTJ = ctj_.data();
+      double* __restrict XW = x_.data();
+      double* __restrict YW = y_.data();
+      double* __restrict TH = th_.data();
+      const double* __restrict XREF = xref_.data();
+      const double* __restrict YREF = yref_.data();
+      const double* __restrict M = m_.data();
+      const double* __restrict IM = inv_m_.data();
+      const double* __restrict II = inv_i_.data();
+      const double* __restrict AL = alpha_.data();
+      const std::size_t* __restrict WROW = wrow_.data();
 #pragma omp for schedule(static) reduction(max : maxd2)
       for (std::size_t i = 0; i < n; ++i) {
-        double fx = 0, fy = 0, tq = 0;
-        for (std::size_t e = adj_off_[i]; e < adj_off_[i + 1]; ++e) {
-          const std::uint32_t a = adj_[e];
+        double fx = ACC[i].fx, fy = ACC[i].fy, tq = ACC[i].tq;
+        ACC[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};  // ready for the next step
+        for (std::size_t e = CAO[i]; e < CAO[i + 1]; ++e) {
+          const std::uint32_t a = CA[e];
           const std::size_t k = a >> 1;
-          const double sg = (a & 1u) ? 1.0 : -1.0;
-          fx += sg * pfx_[k];
-          fy += sg * pfy_[k];
-          tq += pt_[a];
+          if (a & 1u) {
+            fx = fx + CFX[k];
+            fy = fy + CFY[k];
+            tq = tq + CTJ[k];
+          } else {
+            fx = fx - CFX[k];
+            fy = fy - CFY[k];
+            tq = tq + CTI[k];
+          }
         }
-        for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
+        for (std::size_t e = WROW[i]; e < WROW[i + 1]; ++e) {
           const Wall& wl = walls_[wwall_[e]];
           double cx, cy;
-          law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, x_[i], y_[i], cx, cy);
-          const double dx = x_[i] - cx, dy = y_[i] - cy, d2 = dx * dx + dy * dy;
-          if (d2 >= r_[i] * r_[i] || d2 == 0.0) {
-            wfs_[e] = wfn_[e] = wfx_[e] = wfy_[e] = 0.0;
-            continue;
-          }
-          const double d = std::sqrt(d2);
-          const double nx = dx / d, ny = dy / d;
-          const double ov = r_[i] - d;
-          const double a = r_[i] - 0.5 * ov;
+          law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, XW[i], YW[i], cx, cy);
+          const double dx = XW[i] - cx, dy = YW[i] - cy;
+          const double d = std::sqrt(std::max(dx * dx + dy * dy, 1e-300)), inv = 1.0 / d;
+          const double nx = dx * inv, ny = dy * inv, ov = R[i] - d;
+          const double a = R[i] - 0.5 * ov;
           double wvx = 0, wvy = 0;
           if (wl.group >= 0) {
             wvx = groups_[wl.group].vx;
             wvy = groups_[wl.group].vy;
           }
-          const double fn = law::normal_force(wkn_[e], ov);
-          const double vt = (vx_[i] - wvx) * -ny + (vy_[i] - wvy) * nx - w_[i] * a;
-          const double fs = law::shear_force(wfs_[e], wks_[e], vt * h, wmu_[e], fn);
+          const double vt = (VX[i] - wvx) * -ny + (VY[i] - wvy) * nx - W[i] * a;
+          const double fn = law::normal_force(law::series(kn_[i], wl.kn), ov);
+          const double fs = law::shear_force(wfs_[e], law::series(ks_[i], wl.ks), vt * h,
+                                             law::pair_friction(mu_[i], wl.mu), fn);
           const double bx = fn * nx - fs * ny, by = fn * ny + fs * nx;
           wfs_[e] = fs;
           wfn_[e] = fn;
@@ -523,18 +599,26 @@ void World::step(long nsteps) {
           fy += by;
           tq += -a * fs;
         }
-        fy += m_[i] * gy;
-        fx_[i] = fx;
-        fy_[i] = fy;
-        tq_[i] = tq;
-        const double al = alpha_[i];
-        vx_[i] += law::locally_damped(fx, vx_[i], al) * inv_m_[i] * h;
-        vy_[i] += law::locally_damped(fy, vy_[i], al) * inv_m_[i] * h;
-        w_[i] += law::locally_damped(tq, w_[i], al) * inv_i_[i] * h;
-        x_[i] += vx_[i] * h;
-        y_[i] += vy_[i] * h;
-        th_[i] += w_[i] * h;
-        const double ex = x_[i] - xref_[i], ey = y_[i] - yref_[i];
+        fy += M[i] * gy;
+        FX[i] = fx;
+        FY[i] = fy;
+        TQ[i] = tq;
+        const double al = AL[i];
+        const double vx = VX[i] + law::locally_damped(fx, VX[i], al) * IM[i] * h;
+        const double vy = VY[i] + law::locally_damped(fy, VY[i], al) * IM[i] * h;
+        const double wv = W[i] + law::locally_damped(tq, W[i], al) * II[i] * h;
+        VX[i] = vx;
+        VY[i] = vy;
+        W[i] = wv;
+        XW[i] += vx * h;
+        YW[i] += vy * h;
+        TH[i] += wv * h;
+        HOT[i].x = XW[i];
+        HOT[i].y = YW[i];
+        HOT[i].vx = vx;
+        HOT[i].vy = vy;
+        HOT[i].w = wv;
+        const double ex = XW[i] - XREF[i], ey = YW[i] - YREF[i];
         maxd2 = std::max(maxd2, ex * ex + ey * ey);
       }
     }
@@ -587,41 +671,29 @@ Diagnostics World::diagnostics() const {
   Diagnostics d;
   const std::size_t n = size();
   d.balls = n;
-  // per-block partial sums, combined in block order
-  const std::size_t nb = blocks_of(n);
-  std::vector<double> unb(nb, 0.0), ke(nb, 0.0);
-  std::vector<std::size_t> nfree(nb, 0);
-  for (std::size_t b = 0; b < nb; ++b) {
-    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
-      if (inv_m_[i] == 0.0) continue;
-      unb[b] += std::hypot(fx_[i], fy_[i]);
-      ke[b] += 0.5 * m_[i] * (vx_[i] * vx_[i] + vy_[i] * vy_[i]) + 0.5 * w_[i] * w_[i] / inv_i_[i];
-      ++nfree[b];
-    }
-  }
   double sunb = 0, ske = 0;
   std::size_t free_balls = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    sunb += unb[b];
-    ske += ke[b];
-    free_balls += nfree[b];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (inv_m_[i] == 0.0) continue;
+    sunb += std::hypot(fx_[i], fy_[i]);
+    ske += 0.5 * m_[i] * (vx_[i] * vx_[i] + vy_[i] * vy_[i]) + 0.5 * w_[i] * w_[i] / inv_i_[i];
+    ++free_balls;
   }
   double sf = 0, sf2 = 0, fmax = 0;
   std::size_t cbb = 0, cbw = 0;
-  for (std::size_t k = 0; k < pfn_.size(); ++k)
-    if (pfn_[k] > 0.0) {
-      const double f = std::hypot(pfn_[k], pfs_[k]);
-      sf += f;
-      sf2 += f * f;
-      fmax = std::max(fmax, f);
-      ++cbb;
-    }
+  auto add = [&](double fn, double fs) {
+    const double f = std::hypot(fn, fs);
+    sf += f;
+    sf2 += f * f;
+    fmax = std::max(fmax, f);
+  };
+  for_each_touching_pair([&](std::size_t i, std::size_t j, double, double, double ov, double fs) {
+    add(law::normal_force(law::series(kn_[i], kn_[j]), ov), fs);
+    ++cbb;
+  });
   for (std::size_t e = 0; e < wfn_.size(); ++e)
     if (wfn_[e] > 0.0) {
-      const double f = std::hypot(wfn_[e], wfs_[e]);
-      sf += f;
-      sf2 += f * f;
-      fmax = std::max(fmax, f);
+      add(wfn_[e], wfs_[e]);
       ++cbw;
     }
   const std::size_t nc = cbb + cbw;
@@ -636,7 +708,7 @@ Diagnostics World::diagnostics() const {
                                        d.mean_contact_force_N * d.mean_contact_force_N))
          : 0.0;
   // No contacts at all: the ratio is undefined; report 1 (far from equilibrium) unless
-  // nothing moves or pushes.
+  // nothing pushes.
   d.unbalanced_ratio = d.mean_contact_force_N > 0.0
                            ? d.mean_unbalanced_N / d.mean_contact_force_N
                            : (d.mean_unbalanced_N > 0.0 ? 1.0 : 0.0);
@@ -647,25 +719,22 @@ Diagnostics World::diagnostics() const {
 
 std::vector<ContactRecord> World::contacts() const {
   std::vector<ContactRecord> out;
-  for (std::size_t k = 0; k < pfn_.size(); ++k) {
-    if (!(pfn_[k] > 0.0)) continue;
-    const int i = pi_[k], j = pj_[k];
+  for_each_touching_pair([&](std::size_t i, std::size_t j, double nx, double ny, double ov,
+                             double fs) {
     ContactRecord c;
-    c.i = i;
-    c.j = j;
+    c.i = static_cast<int>(i);
+    c.j = static_cast<int>(j);
     c.lx = x_[j] - x_[i];
     c.ly = y_[j] - y_[i];
-    const double d = std::hypot(c.lx, c.ly);
-    c.nx = c.lx / d;
-    c.ny = c.ly / d;
-    const double ov = r_[i] + r_[j] - d;
+    c.nx = nx;
+    c.ny = ny;
     const double ai = r_[i] - 0.5 * ov;
-    c.cx = x_[i] + ai * c.nx;
-    c.cy = y_[i] + ai * c.ny;
-    c.fn = pfn_[k];
-    c.fs = pfs_[k];
+    c.cx = x_[i] + ai * nx;
+    c.cy = y_[i] + ai * ny;
+    c.fn = law::normal_force(law::series(kn_[i], kn_[j]), ov);
+    c.fs = fs;
     out.push_back(c);
-  }
+  });
   const std::size_t n = size();
   for (std::size_t i = 0; i < n && wrow_.size() == n + 1; ++i)
     for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
@@ -677,6 +746,7 @@ std::vector<ContactRecord> World::contacts() const {
       c.i = static_cast<int>(i);
       c.j = -wwall_[e] - 1;
       const double dx = x_[i] - cx, dy = y_[i] - cy, d = std::hypot(dx, dy);
+      if (!(d > 0.0)) continue;
       c.nx = dx / d;
       c.ny = dy / d;
       c.cx = cx;
@@ -735,7 +805,7 @@ void get_vec(std::istream& in, std::vector<T>& v, std::uint64_t limit) {
 std::uint64_t World::state_hash() const {
   Fnv f;
   f.vec(x_), f.vec(y_), f.vec(th_), f.vec(vx_), f.vec(vy_), f.vec(w_);
-  f.vec(pfs_), f.vec(wfs_);
+  f.vec(pfs_), f.vec(cfs_), f.vec(wfs_);
   for (const Wall& w : walls_) f.bytes(&w, sizeof(Wall));
   f.bytes(&time_, sizeof time_);
   return f.h;
@@ -754,7 +824,8 @@ void World::save_state(std::ostream& o) const {
   put_vec(o, m_), put_vec(o, inv_m_), put_vec(o, inv_i_), put_vec(o, kn_), put_vec(o, ks_);
   put_vec(o, mu_), put_vec(o, alpha_), put_vec(o, rho_), put_vec(o, tag_), put_vec(o, id_);
   put_vec(o, xref_), put_vec(o, yref_), put_vec(o, wall_disp_);
-  put_vec(o, pj_), put_vec(o, prow_), put_vec(o, pfs_), put_vec(o, pfn_);
+  put_vec(o, part_), put_vec(o, prow_), put_vec(o, pj_), put_vec(o, pfs_);
+  put_vec(o, crow_), put_vec(o, ci_), put_vec(o, cj_), put_vec(o, cfs_);
   put_vec(o, wrow_), put_vec(o, wwall_), put_vec(o, wfs_), put_vec(o, wfn_);
   put_vec(o, walls_);
   put_vec(o, groups_);
@@ -777,56 +848,57 @@ void World::load_state(std::istream& in) {
   get_vec(in, w.inv_i_, L), get_vec(in, w.kn_, L), get_vec(in, w.ks_, L), get_vec(in, w.mu_, L);
   get_vec(in, w.alpha_, L), get_vec(in, w.rho_, L), get_vec(in, w.tag_, L), get_vec(in, w.id_, L);
   get_vec(in, w.xref_, L), get_vec(in, w.yref_, L), get_vec(in, w.wall_disp_, L);
-  get_vec(in, w.pj_, L), get_vec(in, w.prow_, L), get_vec(in, w.pfs_, L), get_vec(in, w.pfn_, L);
+  get_vec(in, w.part_, L), get_vec(in, w.prow_, L), get_vec(in, w.pj_, L), get_vec(in, w.pfs_, L);
+  get_vec(in, w.crow_, L), get_vec(in, w.ci_, L), get_vec(in, w.cj_, L), get_vec(in, w.cfs_, L);
   get_vec(in, w.wrow_, L), get_vec(in, w.wwall_, L), get_vec(in, w.wfs_, L), get_vec(in, w.wfn_, L);
   get_vec(in, w.walls_, L);
   get_vec(in, w.groups_, L);
   const std::size_t n = w.x_.size();
   const auto same = [n](const auto& v) { return v.size() == n; };
+  const auto csr = [n](const std::vector<std::size_t>& row, std::size_t len) {
+    if (row.size() != n + 1 || row.front() != 0 || row.back() != len) return false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (row[i] > row[i + 1]) return false;
+    return true;
+  };
   if (!(same(w.y_) && same(w.th_) && same(w.vx_) && same(w.vy_) && same(w.w_) && same(w.fx_) &&
         same(w.fy_) && same(w.tq_) && same(w.r_) && same(w.m_) && same(w.inv_m_) &&
         same(w.inv_i_) && same(w.kn_) && same(w.ks_) && same(w.mu_) && same(w.alpha_) &&
         same(w.rho_) && same(w.tag_) && same(w.id_) && same(w.xref_) && same(w.yref_)) ||
-      w.prow_.size() != n + 1 || w.wrow_.size() != n + 1 || w.prow_.back() != w.pj_.size() ||
-      w.pfs_.size() != w.pj_.size() || w.pfn_.size() != w.pj_.size() ||
-      w.wrow_.back() != w.wwall_.size() || w.wfs_.size() != w.wwall_.size() ||
-      w.wfn_.size() != w.wwall_.size() || w.wall_disp_.size() != w.walls_.size())
+      !csr(w.prow_, w.pj_.size()) || !csr(w.crow_, w.cj_.size()) ||
+      !csr(w.wrow_, w.wwall_.size()) || w.pfs_.size() != w.pj_.size() ||
+      w.ci_.size() != w.cj_.size() || w.cfs_.size() != w.cj_.size() ||
+      w.wfs_.size() != w.wwall_.size() || w.wfn_.size() != w.wwall_.size() ||
+      w.wall_disp_.size() != w.walls_.size() || w.part_.size() != kPartitions + 1)
     throw std::runtime_error("world state arrays are inconsistent");
-  for (std::size_t i = 0; i < n; ++i)
-    if (w.prow_[i] > w.prow_[i + 1] || w.wrow_[i] > w.wrow_[i + 1])
-      throw std::runtime_error("world state arrays are inconsistent");
-  for (int j : w.pj_)
-    if (j < 0 || static_cast<std::size_t>(j) >= n)
-      throw std::runtime_error("world state has a bad pair index");
+  for (std::size_t p = 0; p <= kPartitions; ++p)
+    if (w.part_[p] != p * n / kPartitions) throw std::runtime_error("world state arrays are inconsistent");
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = w.prow_[i]; k < w.prow_[i + 1]; ++k)
+      if (w.pj_[k] <= static_cast<int>(i) || static_cast<std::size_t>(w.pj_[k]) >= n)
+        throw std::runtime_error("world state has a bad pair index");
+    for (std::size_t k = w.crow_[i]; k < w.crow_[i + 1]; ++k)
+      if (w.ci_[k] != static_cast<int>(i) || w.cj_[k] <= static_cast<int>(i) ||
+          static_cast<std::size_t>(w.cj_[k]) >= n)
+        throw std::runtime_error("world state has a bad pair index");
+  }
+  // internal pairs must stay inside their index range (the scatter relies on it)
+  for (std::size_t p = 0; p < kPartitions; ++p)
+    for (std::size_t i = w.part_[p]; i < w.part_[p + 1]; ++i)
+      for (std::size_t k = w.prow_[i]; k < w.prow_[i + 1]; ++k)
+        if (static_cast<std::size_t>(w.pj_[k]) >= w.part_[p + 1])
+          throw std::runtime_error("world state has a bad pair index");
   for (int ww : w.wwall_)
     if (ww < 0 || static_cast<std::size_t>(ww) >= w.walls_.size())
       throw std::runtime_error("world state has a bad wall index");
   for (const Wall& wl : w.walls_)
     if (wl.group >= 0 && static_cast<std::size_t>(wl.group) >= w.groups_.size())
       throw std::runtime_error("world state has a bad wall group");
-  // Rebuild the derived arrays (pair first-ball index, adjacency, parameters) exactly as the
-  // writer had them: they are functions of the saved rows.
-  const std::size_t np = w.pj_.size();
-  w.pi_.resize(np);
+  w.pi_.resize(w.pj_.size());
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = w.prow_[i]; k < w.prow_[i + 1]; ++k) w.pi_[k] = static_cast<int>(i);
-  w.adj_off_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    ++w.adj_off_[w.pi_[k] + 1];
-    ++w.adj_off_[w.pj_[k] + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) w.adj_off_[i + 1] += w.adj_off_[i];
-  w.adj_.resize(2 * np);
-  {
-    std::vector<std::size_t> fill(w.adj_off_.begin(), w.adj_off_.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) {
-      w.adj_[fill[w.pi_[k]]++] = static_cast<std::uint32_t>(2 * k);
-      w.adj_[fill[w.pj_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-    }
-  }
-  w.pfx_.assign(np, 0.0);
-  w.pfy_.assign(np, 0.0);
-  w.pt_.assign(2 * np, 0.0);
+  w.build_cross_adjacency();
+  w.hot_dirty_ = true;
   const std::size_t nw = w.wwall_.size();
   w.wfx_.assign(nw, 0.0);
   w.wfy_.assign(nw, 0.0);

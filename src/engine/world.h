@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/pair_kernel.h"
+
 namespace scarp {
 
 inline constexpr double kStandardGravity = 9.81;  // m/s^2, the paper's 1 g
@@ -66,6 +68,10 @@ struct ContactRecord {
 
 class World {
  public:
+  // Index ranges that split the pair work (see the pair arrays below).  Fixed, not the thread
+  // count: it is part of the summation order, so results do not depend on threads.
+  static constexpr std::size_t kPartitions = 8;
+
   struct Settings {
     double g_level = 1.0;        // N: gravity is N * g0 downward
     double g0 = kStandardGravity;
@@ -84,14 +90,15 @@ class World {
   // running counter), tag a user label (the marker layer).
   std::size_t add_ball(double x, double y, double r, const BallMaterial& mat, int tag = 0,
                        long id = -1);
-  std::size_t add_wall(const Wall& w);
+  std::size_t add_wall(const Wall& w);  // throws std::invalid_argument for a zero length
   // Removes every ball with remove[i] != 0; contact history of the remaining ones is kept.
   void remove_balls(const std::vector<char>& remove);
   void set_group_velocity(int group, double vx, double vy);
   void set_g_level(double n) { settings_.g_level = n; }
   void set_threads(int n) { settings_.threads = n; }
   void set_fixed_dt(double dt) { settings_.fixed_dt = dt; dt_dirty_ = true; }
-  // Per-ball stiffness (N/m); pair stiffnesses and the time step follow.
+  // Per-ball stiffness (N/m); contact stiffnesses (computed in series at each contact) and
+  // the time step follow.
   void set_ball_stiffness(std::size_t i, double kn, double ks);
   void set_ball_friction(std::size_t i, double mu);
   void set_ball_velocity(std::size_t i, double vx, double vy, double w);
@@ -143,15 +150,23 @@ class World {
   void save_state(std::ostream& out) const;
   void load_state(std::istream& in);  // throws std::runtime_error on malformed data
 
-  std::size_t pair_capacity() const { return pi_.size(); }  // candidate pairs in the list
+  // The contact kernel in use (AVX2 when the CPU has it); both give identical results.
+  kernel::Kind kernel_kind() const { return kind_; }
+  void set_kernel_kind(kernel::Kind k) { kind_ = k; }
+
+  std::size_t pair_capacity() const { return pj_.size() + cj_.size(); }  // candidate pairs
+  std::size_t cross_pairs() const { return cj_.size(); }
   long rebuild_count() const { return rebuilds_; }
 
  private:
   void ensure_lists();
   void rebuild_lists();
+  void build_cross_adjacency();
   void refresh_pair_params();
   void refresh_dt();
   int nthreads() const;
+  template <class F>
+  void for_each_touching_pair(F&& f) const;
 
   Settings settings_;
   double time_ = 0;
@@ -170,6 +185,14 @@ class World {
   std::vector<double> fx_, fy_, tq_;
   // ball properties
   std::vector<double> r_, m_, inv_m_, inv_i_, kn_, ks_, mu_, alpha_, rho_;
+  // Mirror of the kinematics in one 64-byte record per ball, laid out for the pair kernel
+  // (it reads both balls of a pair); the integrator writes it with the flat arrays, and any
+  // outside change to the state marks it stale.  acc_: per-ball force accumulators.
+  std::vector<kernel::Hot> hot_;
+  std::vector<kernel::Acc> acc_;
+  bool hot_dirty_ = true;
+  kernel::Kind kind_ = kernel::best_kind();
+  void refresh_hot();
   // cold
   std::vector<int> tag_;
   std::vector<long> id_;
@@ -178,20 +201,30 @@ class World {
   double max_disp2_ = 0;
   std::vector<double> wall_disp_;  // |displacement| of each wall since the last build
 
-  // candidate ball-ball pairs (i < j), rows ordered by i then j
+  // Candidate ball-ball pairs (i < j) in rows by first ball, sorted by j.  The balls are cut
+  // into kPartitions contiguous index ranges, fixed by the ball count alone.  A pair with both
+  // balls in one range is "internal": the thread that owns the range computes it and adds its
+  // force straight into both balls (no stored force, 16 bytes a pair).  A pair across ranges is
+  // "cross": its force is stored and each ball gathers it.  Every ball therefore sums its
+  // forces in one canonical order - internal pairs by pair index, then cross pairs by pair
+  // index, then walls, then gravity - whatever the thread count.
+  std::vector<std::size_t> part_;        // part_[p]..part_[p+1]: balls of range p
+  std::vector<std::size_t> prow_;        // internal rows
   std::vector<int> pi_, pj_;
-  std::vector<std::size_t> prow_;  // prow_[i]..prow_[i+1]: pairs whose first ball is i
-  std::vector<double> pkn_, pks_, pmu_;  // pair stiffness in series, friction
-  std::vector<double> pfs_, pfn_;        // shear history, last normal force
-  std::vector<double> pfx_, pfy_;        // force on j (minus on i) of the last step
-  std::vector<double> pt_;               // moment on i (2k) and on j (2k+1)
-  std::vector<std::size_t> adj_off_;     // CSR over balls of entries 2k+side, ascending k
-  std::vector<std::uint32_t> adj_;
+  std::vector<double> pfs_;              // shear force history
+  std::vector<double> pkn_, pks_, pmu_;  // contact stiffness (in series) and friction, cached
+  std::vector<std::size_t> crow_;        // cross rows
+  std::vector<int> ci_, cj_;
+  std::vector<double> cfs_, cfx_, cfy_;  // history; force on j (minus on i) of the last step
+  std::vector<double> ckn_, cks_, cmu_;
+  std::vector<double> cti_, ctj_;        // moment on i and on j
+  std::vector<std::size_t> cadj_off_;    // CSR over balls of cross entries 2k+side, ascending k
+  std::vector<std::uint32_t> cadj_;
 
   // candidate ball-wall pairs, CSR by ball
   std::vector<std::size_t> wrow_;
   std::vector<int> wwall_;
-  std::vector<double> wkn_, wks_, wmu_, wfs_, wfn_, wfx_, wfy_;
+  std::vector<double> wfs_, wfn_, wfx_, wfy_;
 
   std::vector<Wall> walls_;
   struct Group { double vx = 0, vy = 0, dx = 0, dy = 0; };

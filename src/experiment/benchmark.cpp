@@ -17,11 +17,12 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   if (!(opt.dt > 0)) throw InputError("--dt must be > 0");
   if (opt.threads < 1) throw InputError("--threads must be >= 1");
   const CsvTable t = read_csv(opt.bed_csv, {"x_m", "y_m", "r_m"});
+  if (t.rows.empty()) throw InputError(t.path + ": no disks (a header but no data rows)");
   World::Settings s;
   s.g_level = opt.g_level;
   s.fixed_dt = opt.dt;
   s.threads = opt.threads;
-  s.skin = 0.3e-3;  // as the LAMMPS deck's neighbor skin
+  s.skin = opt.skin;
   World w(s);
   BallMaterial mat;
   mat.density = 1850;
@@ -58,6 +59,8 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.mean_contacts = d.coordination;
   r.unbalanced_ratio = d.unbalanced_ratio;
   r.rebuilds = w.rebuild_count();
+  r.candidate_pairs = w.pair_capacity();
+  r.cross_pairs = w.cross_pairs();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   r.peak_rss_bytes_per_particle =

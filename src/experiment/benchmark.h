@@ -14,6 +14,7 @@ struct BenchOptions {
   double dt = 2.0e-6;       // s
   double g_level = 80.0;
   int threads = 1;
+  double skin = 0.3e-3;     // Verlet skin, m (the LAMMPS deck uses 0.3 mm)
 };
 
 struct BenchResult {
@@ -25,6 +26,7 @@ struct BenchResult {
   double mean_contacts = 0;         // mean contacts per disk at the end
   double peak_rss_bytes_per_particle = 0;
   long rebuilds = 0;
+  std::size_t candidate_pairs = 0, cross_pairs = 0;
   double unbalanced_ratio = 0;
 };
 

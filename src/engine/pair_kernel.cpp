@@ -1,0 +1,175 @@
+#include "engine/pair_kernel.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+#include "engine/contact_law.h"
+
+namespace scarp::kernel {
+
+namespace {
+
+// One contact, branch-free: a candidate that does not touch has a negative overlap, hence
+// fn = 0 and a zero shear cap, so its force and history come out exactly 0.  The AVX2 kernel
+// below repeats these operations in this order; keep the two in step.
+struct Contact {
+  double fx, fy, fs, ti, tj;  // force on j; moments on i and j
+};
+
+inline Contact contact(const Hot& a, const Hot& b, double kn, double ks, double mu,
+                       double fs_old, double h) {
+  const double dx = b.x - a.x, dy = b.y - a.y, rs = a.r + b.r;
+  const double d2 = std::max(dx * dx + dy * dy, 1e-300);
+  const double d = std::sqrt(d2), inv = 1.0 / d;
+  const double nx = dx * inv, ny = dy * inv, ov = rs - d;
+  const double ai = a.r - 0.5 * ov, aj = b.r - 0.5 * ov;
+  const double vt = (b.vx - a.vx) * -ny + (b.vy - a.vy) * nx - b.w * aj - a.w * ai;
+  const double fn = law::normal_force(kn, ov);
+  const double fs = law::shear_force(fs_old, ks, vt * h, mu, fn);
+  return {fn * nx - fs * ny, fn * ny + fs * nx, fs, ai * fs, aj * fs};
+}
+
+}  // namespace
+
+void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
+                             std::size_t k1, double h) {
+  for (std::size_t k = k0; k < k1; ++k) {
+    const int i = p.i[k], j = p.j[k];
+    const Contact c = contact(hot[i], hot[j], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
+    p.fs[k] = c.fs;
+    Acc& a = acc[i];
+    a.fx = a.fx - c.fx;
+    a.fy = a.fy - c.fy;
+    a.tq = a.tq - c.ti;
+    Acc& b = acc[j];
+    b.fx = b.fx + c.fx;
+    b.fy = b.fy + c.fy;
+    b.tq = b.tq + -c.tj;
+  }
+}
+
+void store_pairs_scalar(const Hot* hot, const PairList& p, std::size_t k0, std::size_t k1,
+                        double h, double* fx, double* fy, double* ti, double* tj) {
+  for (std::size_t k = k0; k < k1; ++k) {
+    const Contact c = contact(hot[p.i[k]], hot[p.j[k]], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
+    p.fs[k] = c.fs;
+    fx[k] = c.fx;
+    fy[k] = c.fy;
+    ti[k] = -c.ti;
+    tj[k] = -c.tj;
+  }
+}
+
+#if defined(__x86_64__)
+namespace {
+
+__attribute__((target("avx2"))) inline void transpose4(__m256d& a, __m256d& b, __m256d& c,
+                                                        __m256d& d) {
+  const __m256d t0 = _mm256_unpacklo_pd(a, b);  // a0 b0 a2 b2
+  const __m256d t1 = _mm256_unpackhi_pd(a, b);  // a1 b1 a3 b3
+  const __m256d t2 = _mm256_unpacklo_pd(c, d);
+  const __m256d t3 = _mm256_unpackhi_pd(c, d);
+  a = _mm256_permute2f128_pd(t0, t2, 0x20);  // a0 b0 c0 d0
+  b = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c = _mm256_permute2f128_pd(t0, t2, 0x31);
+  d = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+// Loads the hot records of four balls as eight lane vectors (x, y, vx, vy, w, r, -, -).
+struct Lanes {
+  __m256d x, y, vx, vy, w, r;
+};
+__attribute__((target("avx2"))) inline Lanes load4(const Hot* hot, int i0, int i1, int i2,
+                                                   int i3) {
+  const double* p0 = &hot[i0].x;
+  const double* p1 = &hot[i1].x;
+  const double* p2 = &hot[i2].x;
+  const double* p3 = &hot[i3].x;
+  __m256d a = _mm256_load_pd(p0), b = _mm256_load_pd(p1), c = _mm256_load_pd(p2),
+          d = _mm256_load_pd(p3);
+  transpose4(a, b, c, d);
+  __m256d e = _mm256_load_pd(p0 + 4), f = _mm256_load_pd(p1 + 4), g = _mm256_load_pd(p2 + 4),
+          q = _mm256_load_pd(p3 + 4);
+  transpose4(e, f, g, q);
+  return {a, b, c, d, e, f};
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* acc,
+                                                           const PairList& p, std::size_t k0,
+                                                           std::size_t k1, double h) {
+  const __m256d tiny = _mm256_set1_pd(1e-300), half = _mm256_set1_pd(0.5),
+                one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd(),
+                hv = _mm256_set1_pd(h), sign = _mm256_set1_pd(-0.0);
+  std::size_t k = k0;
+  for (; k + 4 <= k1; k += 4) {
+    const int* I = p.i + k;
+    const int* J = p.j + k;
+    const Lanes a = load4(hot, I[0], I[1], I[2], I[3]);
+    const Lanes b = load4(hot, J[0], J[1], J[2], J[3]);
+    const __m256d dx = _mm256_sub_pd(b.x, a.x), dy = _mm256_sub_pd(b.y, a.y);
+    const __m256d rs = _mm256_add_pd(a.r, b.r);
+    // std::max(d2, tiny) == max_pd(tiny, d2), NaN included
+    const __m256d d2 = _mm256_max_pd(tiny, _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+    const __m256d d = _mm256_sqrt_pd(d2), inv = _mm256_div_pd(one, d);
+    const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
+    const __m256d ov = _mm256_sub_pd(rs, d);
+    const __m256d hov = _mm256_mul_pd(half, ov);
+    const __m256d ai = _mm256_sub_pd(a.r, hov), aj = _mm256_sub_pd(b.r, hov);
+    const __m256d nny = _mm256_xor_pd(ny, sign);
+    __m256d vt = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(b.vx, a.vx), nny),
+                               _mm256_mul_pd(_mm256_sub_pd(b.vy, a.vy), nx));
+    vt = _mm256_sub_pd(vt, _mm256_mul_pd(b.w, aj));
+    vt = _mm256_sub_pd(vt, _mm256_mul_pd(a.w, ai));
+    const __m256d kn = _mm256_loadu_pd(p.kn + k), ks = _mm256_loadu_pd(p.ks + k),
+                  mu = _mm256_loadu_pd(p.mu + k), fs_old = _mm256_loadu_pd(p.fs + k);
+    const __m256d fn = _mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), _mm256_mul_pd(kn, ov));
+    __m256d fs = _mm256_sub_pd(fs_old, _mm256_mul_pd(ks, _mm256_mul_pd(vt, hv)));
+    const __m256d cap = _mm256_mul_pd(mu, fn);
+    fs = _mm256_blendv_pd(fs, cap, _mm256_cmp_pd(fs, cap, _CMP_GT_OQ));
+    const __m256d ncap = _mm256_xor_pd(cap, sign);
+    fs = _mm256_blendv_pd(fs, ncap, _mm256_cmp_pd(fs, ncap, _CMP_LT_OQ));
+    _mm256_storeu_pd(p.fs + k, fs);
+    __m256d fx = _mm256_sub_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, ny));
+    __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, nx));
+    __m256d ti = _mm256_mul_pd(ai, fs);
+    __m256d tj = _mm256_xor_pd(_mm256_mul_pd(aj, fs), sign);
+    // per-pair (fx, fy, t, 0) rows for i and j
+    __m256d zi = zero, zj = zero;
+    __m256d fxj = fx, fyj = fy;
+    transpose4(fx, fy, ti, zi);    // fx = pair0 (fx fy ti 0), fy = pair1, ti = pair2, zi = pair3
+    transpose4(fxj, fyj, tj, zj);
+    const __m256d ri[4] = {fx, fy, ti, zi};
+    const __m256d rj[4] = {fxj, fyj, tj, zj};
+    for (int q = 0; q < 4; ++q) {
+      double* ai_p = &acc[I[q]].fx;
+      _mm256_store_pd(ai_p, _mm256_sub_pd(_mm256_load_pd(ai_p), ri[q]));
+      double* aj_p = &acc[J[q]].fx;
+      _mm256_store_pd(aj_p, _mm256_add_pd(_mm256_load_pd(aj_p), rj[q]));
+    }
+  }
+  accumulate_pairs_scalar(hot, acc, p, k, k1, h);
+}
+
+Kind best_kind() {
+  const char* env = std::getenv("SCARP_KERNEL");
+  if (env && std::strcmp(env, "scalar") == 0) return Kind::scalar;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") ? Kind::avx2 : Kind::scalar;
+}
+#else
+void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
+                           std::size_t k1, double h) {
+  accumulate_pairs_scalar(hot, acc, p, k0, k1, h);
+}
+Kind best_kind() { return Kind::scalar; }
+#endif
+
+const char* name(Kind k) { return k == Kind::avx2 ? "avx2" : "scalar"; }
+
+}  // namespace scarp::kernel
