@@ -167,6 +167,34 @@ CurvatureProfile curvature_profile(Values x_m, Values y_m, double half_width_m, 
   return c;
 }
 
+CurvatureProfile curvature_profile_at(Values x_m, Values y_m, Values xe_m, double half_width_m,
+                                      Weighting w) {
+  check_sorted(x_m, y_m, "curvature_profile_at");
+  if (!(half_width_m > 0.0))
+    throw std::invalid_argument("curvature_profile_at: half width <= 0");
+  for (std::size_t k = 1; k < xe_m.size(); ++k)
+    if (!(xe_m[k] > xe_m[k - 1]))
+      throw std::invalid_argument("curvature_profile_at: evaluation points not increasing");
+  const std::size_t n = xe_m.size();
+  CurvatureProfile c;
+  c.x_m.assign(xe_m.begin(), xe_m.end());
+  c.y_m.assign(n, kNaN);
+  c.slope.assign(n, kNaN);
+  c.second_1_m.assign(n, kNaN);
+  c.curvature_1_m.assign(n, kNaN);
+  c.radius_m.assign(n, kNaN);
+  for (std::size_t k = 0; k < n; ++k) {
+    const LocalFit f = fit_unchecked(x_m, y_m, xe_m[k], half_width_m, w);
+    if (!f.ok) continue;
+    c.y_m[k] = f.value;
+    c.slope[k] = f.slope;
+    c.second_1_m[k] = f.second;
+    c.curvature_1_m[k] = curvature_1_m(f.slope, f.second);
+    c.radius_m[k] = radius_of_curvature_m(f.slope, f.second);
+  }
+  return c;
+}
+
 namespace {
 
 struct Extremum {
@@ -276,6 +304,10 @@ HingePair find_hinges(const CurvatureProfile& c, const HingeOptions& o) {
 
 HingePair find_hinges(Values x_m, Values y_m, const HingeOptions& o) {
   return find_hinges(curvature_profile(x_m, y_m, o.half_width_m, o.weighting), o);
+}
+
+HingePair find_hinges(Values x_m, Values y_m, Values xe_m, const HingeOptions& o) {
+  return find_hinges(curvature_profile_at(x_m, y_m, xe_m, o.half_width_m, o.weighting), o);
 }
 
 }  // namespace scarp::analysis

@@ -73,6 +73,10 @@ struct CurvatureProfile {
 // Curvature at every sample of the polyline (x sorted; NaN y are skipped and come out NaN).
 CurvatureProfile curvature_profile(Values x_m, Values y_m, double half_width_m,
                                    Weighting w = Weighting::Tricube);
+// Curvature of the points (x, y) (x sorted, repeats allowed: e.g. a layer's disks) evaluated
+// at the positions xe (ascending), NaN where the fit fails.
+CurvatureProfile curvature_profile_at(Values x_m, Values y_m, Values xe_m, double half_width_m,
+                                      Weighting w = Weighting::Tricube);
 
 struct Hinge {
   bool found = false;
@@ -102,7 +106,11 @@ struct HingeOptions {
 // The two hinges of a flexed layer (see the header comment).  If no ordered pair exists, the
 // strongest extremum of each sense is still reported on its side (the other found = false).
 HingePair find_hinges(Values x_m, Values y_m, const HingeOptions& opt = {});
-// Same, on an already computed curvature profile.
+// Same, for scattered points (x sorted, repeats allowed) with the curvature evaluated on the
+// grid xe (ascending; e.g. every 1-2 mm).
+HingePair find_hinges(Values x_m, Values y_m, Values xe_m, const HingeOptions& opt);
+// Same, on an already computed curvature profile (opt.half_width_m is used to keep candidates
+// a full window away from the ends of the valid data).
 HingePair find_hinges(const CurvatureProfile& c, const HingeOptions& opt = {});
 
 }  // namespace scarp::analysis

@@ -23,6 +23,21 @@ std::vector<LayerHinges> layer_hinges(std::span<const LayerShape> now,
   return out;
 }
 
+std::vector<LayerHinges> layer_hinges_from_disks(Values x0_m, Values y0_m, Values x1_m,
+                                                 Values y1_m, std::span<const int> tag,
+                                                 Values xe_m, const HingeOptions& opt) {
+  std::vector<LayerHinges> out;
+  for (int t : marker_tags(tag)) {
+    const LayerPoints p = layer_points(x0_m, y0_m, x1_m, y1_m, tag, t, true);
+    LayerHinges h;
+    h.tag = t;
+    h.elevation_m = p.mean_y0_m;
+    if (!p.x_m.empty()) h.hinges = find_hinges(p.x_m, p.y_m, xe_m, opt);
+    out.push_back(h);
+  }
+  return out;
+}
+
 DistortionZone distortion_zone(std::span<const LayerHinges> layers,
                                std::size_t top_layers_for_dip) {
   DistortionZone z;

@@ -76,6 +76,14 @@ std::vector<LayerHinges> layer_hinges(std::span<const LayerShape> now,
                                       std::span<const LayerShape> initial,
                                       const HingeOptions& opt = {}, double max_gap_m = 0.010);
 
+// The hinges of every marker layer from the disks themselves (recommended): layer_points
+// (markers.h: deformed shape with the layer's initial roughness removed) and find_hinges on
+// the evaluation grid xe_m.  x0, y0 initial and x1, y1 current centres, tag per disk.  The
+// elevation of a layer is its initial mean centre elevation.
+std::vector<LayerHinges> layer_hinges_from_disks(Values x0_m, Values y0_m, Values x1_m,
+                                                 Values y1_m, std::span<const int> tag,
+                                                 Values xe_m, const HingeOptions& opt = {});
+
 DistortionZone distortion_zone(std::span<const LayerHinges> layers,
                                std::size_t top_layers_for_dip = 3);
 

@@ -116,6 +116,34 @@ Profile layer_displacement(const LayerShape& now, const LayerShape& initial) {
   return p;
 }
 
+LayerPoints layer_points(Values x0_m, Values y0_m, Values x1_m, Values y1_m,
+                         std::span<const int> tag, int layer, bool detrend) {
+  check3(x0_m, y0_m, tag, "layer_points");
+  if (x1_m.size() != x0_m.size() || y1_m.size() != x0_m.size())
+    throw std::invalid_argument("layer_points: the two states differ in size");
+  std::vector<std::size_t> sel;
+  double sum = 0;
+  for (std::size_t i = 0; i < x0_m.size(); ++i) {
+    if (tag[i] != layer) continue;
+    if (!std::isfinite(x0_m[i]) || !std::isfinite(y0_m[i]) || !std::isfinite(x1_m[i]) ||
+        !std::isfinite(y1_m[i]))
+      continue;
+    sel.push_back(i);
+    sum += y0_m[i];
+  }
+  LayerPoints p;
+  p.tag = layer;
+  if (sel.empty()) return p;
+  p.mean_y0_m = sum / static_cast<double>(sel.size());
+  std::stable_sort(sel.begin(), sel.end(),
+                   [&](std::size_t a, std::size_t b) { return x1_m[a] < x1_m[b]; });
+  for (std::size_t i : sel) {
+    p.x_m.push_back(x1_m[i]);
+    p.y_m.push_back(detrend ? p.mean_y0_m + (y1_m[i] - y0_m[i]) : y1_m[i]);
+  }
+  return p;
+}
+
 LayerDiskDisplacement layer_disk_displacement(Values x0_m, Values y0_m, Values x1_m,
                                               Values y1_m, std::span<const int> tag,
                                               int layer, double x_min_m, double x_max_m,

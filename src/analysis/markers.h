@@ -10,6 +10,13 @@
 // (3-6 mm) follows the 4 mm thick layer of MODEL.md.  Centre elevations are used (not tops), so
 // the shape of a flat layer is its mean centre elevation.
 //
+// Points (layer_points) [decision, recommended for hinges]: every disk of the layer as a point
+// (x1, y0_mean + (y1 - y0)): its current x and the layer's initial mean elevation plus its own
+// vertical displacement.  This is the deformed shape with the initial roughness of the layer
+// removed (a 4 mm band of 3 mm disks is +-2 mm rough, as much curvature "noise" as a real
+// hinge); sorted by x1, for the local fits of curvature.h, which accept scattered points.
+// With detrend = false the points are the raw (x1, y1).
+//
 // Displacement: Eulerian (layer_displacement): the change of the layer's y at the same x bins,
 // dy(x) = y_now(x) - y_initial(x) (what a photograph of the marker layer shows).  Lagrangian
 // (layer_disk_displacement): the mean (or median) displacement (ux, uy) of the layer's disks
@@ -51,6 +58,15 @@ std::vector<LayerShape> layer_shapes(Values x_m, Values y_m, std::span<const int
 // Eulerian displacement of a layer: now.y - initial.y at the same bins (throws if the bins
 // differ).
 Profile layer_displacement(const LayerShape& now, const LayerShape& initial);
+
+struct LayerPoints {
+  int tag = 0;
+  double mean_y0_m = kNaN;  // the layer's initial mean centre elevation
+  std::vector<double> x_m;  // sorted ascending (repeats allowed)
+  std::vector<double> y_m;
+};
+LayerPoints layer_points(Values x0_m, Values y0_m, Values x1_m, Values y1_m,
+                         std::span<const int> tag, int layer, bool detrend = true);
 
 struct LayerDiskDisplacement {
   int tag = 0;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #include "analysis/curvature.h"
@@ -132,5 +133,35 @@ TEST(Curvature, StrongestPairWins) {
   const HingePair h = find_hinges(x, y);
   ASSERT_TRUE(h.found());
   EXPECT_NEAR(h.hanging_wall.x_m, -0.01, 1e-3);
+  EXPECT_NEAR(h.footwall.x_m, 0.03, 1e-3);
+}
+
+TEST(Curvature, ScatteredPointsOnAGrid) {
+  // a parabola sampled at irregular, repeated x: exact at every grid point
+  std::vector<double> x, y;
+  for (int k = 0; k < 300; ++k) {
+    const double v = -0.1 + 0.2 * ((k * 37) % 300) / 300.0;
+    x.push_back(v);
+  }
+  std::sort(x.begin(), x.end());
+  x[100] = x[101];  // a repeat
+  for (double v : x) y.push_back(-3.0 * v * v + 0.1 * v + 0.2);
+  const auto grid = uniform_samples(-0.08, 0.08, 0.01);
+  const CurvatureProfile c = curvature_profile_at(x, y, grid, 0.015);
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    EXPECT_NEAR(c.second_1_m[k], -6.0, 1e-7);
+    EXPECT_NEAR(c.slope[k], -6.0 * grid[k] + 0.1, 1e-9);
+  }
+  std::vector<double> bad = {0.0, 0.0};
+  EXPECT_THROW(curvature_profile_at(x, y, bad, 0.01), std::invalid_argument);
+  // a step through scattered points
+  std::vector<double> xs, ys;
+  for (int k = 0; k < 400; ++k) {
+    xs.push_back(-0.15 + 0.55 * k / 400.0);
+    ys.push_back(step(xs.back(), -0.02, 0.03, 0.1, 0.01));
+  }
+  const HingePair h = find_hinges(xs, ys, uniform_samples(-0.15, 0.4, 0.001), HingeOptions{});
+  ASSERT_TRUE(h.found());
+  EXPECT_NEAR(h.hanging_wall.x_m, -0.02, 1e-3);
   EXPECT_NEAR(h.footwall.x_m, 0.03, 1e-3);
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "analysis/markers.h"
 
 using namespace scarp::analysis;
@@ -93,4 +95,26 @@ TEST(Markers, BadArguments) {
   const LayerShape a = layer_shape(b.x, b.y, b.tag, 1, -0.1, 0.2, 0.006);
   const LayerShape c = layer_shape(b.x, b.y, b.tag, 1, -0.1, 0.2, 0.005);
   EXPECT_THROW(layer_displacement(a, c), std::invalid_argument);
+}
+
+TEST(Markers, LayerPointsRemoveTheInitialRoughness) {
+  // a rough layer (y0 alternating +-1.5 mm) uplifted uniformly by 3 mm and moved right 1 mm
+  std::vector<double> x0, y0, x1, y1;
+  std::vector<int> tag;
+  for (int k = 0; k < 40; ++k) {
+    x0.push_back(0.1 - 0.0025 * k);  // descending: the output is sorted by x1
+    y0.push_back(0.06 + (k % 2 ? 0.0015 : -0.0015));
+    x1.push_back(x0.back() + 0.001);
+    y1.push_back(y0.back() + 0.003);
+    tag.push_back(k == 7 ? 0 : 3);  // one disk not in the layer
+  }
+  const LayerPoints p = layer_points(x0, y0, x1, y1, tag, 3);
+  ASSERT_EQ(p.x_m.size(), 39u);
+  EXPECT_EQ(p.tag, 3);
+  EXPECT_TRUE(std::is_sorted(p.x_m.begin(), p.x_m.end()));
+  for (double v : p.y_m) EXPECT_NEAR(v, p.mean_y0_m + 0.003, 1e-15);
+  EXPECT_NEAR(p.x_m.front(), 0.1 - 0.0025 * 39 + 0.001, 1e-15);
+  const LayerPoints raw = layer_points(x0, y0, x1, y1, tag, 3, false);
+  EXPECT_NEAR(raw.y_m.front(), 0.06 + 0.0015 + 0.003, 1e-15);  // k = 39 is odd
+  EXPECT_TRUE(layer_points(x0, y0, x1, y1, tag, 9).x_m.empty());
 }
