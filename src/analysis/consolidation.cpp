@@ -191,6 +191,36 @@ CurveError settlement_error(Values numerical_m, Values measured_m) {
   return c;
 }
 
+std::vector<SlabModulus> slab_moduli(Values layer_y_ref_m, Values layer_y_m,
+                                     double surface_y_ref_m, double surface_y_m,
+                                     double gamma_kN_m3, double g_level, double g_ref) {
+  if (layer_y_ref_m.size() != layer_y_m.size())
+    throw std::invalid_argument("slab_moduli: size mismatch");
+  std::vector<double> a = {0.0}, b = {0.0};  // the fixed base
+  for (std::size_t k = 0; k < layer_y_ref_m.size(); ++k) {
+    if (k > 0 && !(layer_y_ref_m[k] > layer_y_ref_m[k - 1]))
+      throw std::invalid_argument("slab_moduli: elevations must ascend");
+    a.push_back(layer_y_ref_m[k]);
+    b.push_back(layer_y_m[k]);
+  }
+  if (surface_y_ref_m > a.back() + 1e-12) {
+    a.push_back(surface_y_ref_m);
+    b.push_back(surface_y_m);
+  }
+  std::vector<SlabModulus> out;
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    SlabModulus m;
+    m.y_bottom_m = a[k - 1];
+    m.y_top_m = a[k];
+    m.mid_depth_m = surface_y_ref_m - 0.5 * (a[k - 1] + a[k]);
+    m.eps_v = vertical_strain(a[k] - a[k - 1], b[k] - b[k - 1]);
+    m.delta_sigma_kPa = gamma_kN_m3 * (g_level - g_ref) * m.mid_depth_m;
+    m.M_kPa = m.delta_sigma_kPa / m.eps_v;
+    out.push_back(m);
+  }
+  return out;
+}
+
 std::vector<ModulusPoint> tangent_moduli(Values sigma_kPa, Values eps_v) {
   if (sigma_kPa.size() != eps_v.size())
     throw std::invalid_argument("tangent_moduli: size mismatch");

@@ -102,6 +102,24 @@ inline double slab_modulus_kPa(double delta_sigma_kPa, double settlement_m,
   return delta_sigma_kPa / (settlement_m / thickness_m);
 }
 
+// Constrained modulus of every slab between consecutive marker layers (and between the base
+// y = 0 and the lowest layer, and the top layer and the surface when surface_y_m > the top
+// layer) from the layers' mean elevations in a reference state (g-level N_ref, e.g. 1 g) and a
+// loaded state (N): eps = (t_ref - t) / t_ref, delta_sigma = gamma (N - N_ref) D_mid, D_mid the
+// slab's mid-depth below the reference surface, M = delta_sigma / eps (secant from N_ref).
+// Elevations ascending, m; the base does not move.  For a linear material of modulus M under
+// self weight this returns M for every slab exactly (the strain is linear in depth).
+struct SlabModulus {
+  double y_bottom_m = kNaN, y_top_m = kNaN;  // reference elevations
+  double mid_depth_m = kNaN;
+  double eps_v = kNaN;
+  double delta_sigma_kPa = kNaN;
+  double M_kPa = kNaN;
+};
+std::vector<SlabModulus> slab_moduli(Values layer_y_ref_m, Values layer_y_m,
+                                     double surface_y_ref_m, double surface_y_m,
+                                     double gamma_kN_m3, double g_level, double g_ref = 1.0);
+
 // Tangent constrained moduli between consecutive states: (sigma_k - sigma_{k-1}) /
 // (eps_k - eps_{k-1}), reported at the mean stress of the two; result size n-1.
 struct ModulusPoint {

@@ -4,7 +4,7 @@
 //     s(x) = max over disks with |x - xc| <= r  of  yc + sqrt(r^2 - (x - xc)^2),
 // the highest point of any disk above x.  Optionally the scan is made with a probe of radius
 // rho > 0 (a disk lowered from above until it touches the material, its lowest point reported):
-//     s(x) = max over disks with |x - xc| <= r + rho  of  yc + sqrt((r + rho)^2 - (x - xc)^2) - rho,
+//     s(x) = max over disks with |x - xc| <= r + rho of yc + sqrt((r + rho)^2 - (x - xc)^2) - rho,
 // which bridges the narrow dips between surface grains as a laser spot of finite size does;
 // rho = 0 is the exact top.  A sample with no disk within reach is a gap: NaN (fill_gaps in
 // profile.h closes gaps by interpolation).  Each disk visits only the samples under it (the

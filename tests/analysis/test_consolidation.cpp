@@ -110,3 +110,22 @@ TEST(Consolidation, ConstrainedModulusFromSettlement) {
   EXPECT_NEAR(t[1].sigma_kPa, 30, 1e-12);
   EXPECT_NEAR(t[1].M_kPa, 10000, 1e-9);
 }
+
+TEST(Consolidation, SlabModuliOfALinearBed) {
+  // linear material M under self weight from 1 g to 40 g: a point at height y settles by
+  // u(y) = gamma dN / M (H y - y^2 / 2); every slab's secant modulus is M
+  const double M = 12000.0, dN = 39.0;
+  auto u = [&](double y) { return kGamma * dN / M * (kH * y - 0.5 * y * y); };
+  std::vector<double> y0, y1;
+  for (int k = 1; k <= 9; ++k) {
+    y0.push_back(0.02 * k);
+    y1.push_back(0.02 * k - u(0.02 * k));
+  }
+  const auto s = slab_moduli(y0, y1, kH, kH - u(kH), kGamma, 40.0);
+  ASSERT_EQ(s.size(), 10u);  // base..layer 1, ..., layer 9..surface
+  for (const SlabModulus& m : s) EXPECT_NEAR(m.M_kPa, M, 1e-6 * M);
+  EXPECT_NEAR(s[0].mid_depth_m, 0.19, 1e-15);
+  EXPECT_NEAR(s.back().delta_sigma_kPa, kGamma * dN * 0.01, 1e-12);
+  std::vector<double> bad = {0.1, 0.05};
+  EXPECT_THROW(slab_moduli(bad, bad, kH, kH, kGamma, 40), std::invalid_argument);
+}
