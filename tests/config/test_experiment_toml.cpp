@@ -359,3 +359,27 @@ TEST(ExperimentToml, DocumentationCoversEveryKey) {
   }
   EXPECT_GT(keys, 50);
 }
+
+TEST(ExperimentToml, NonAsciiTextIsSafeAndKept) {
+  // Every one of these reaches undefined behaviour inside toml++ 3.3 unless worked around
+  // (experiment_toml.cpp, toml_swap); the results must be exact.
+  const ExperimentConfig c = parse_experiment(
+      "# caf\u00e9 \u3001 \ufb30\n"
+      "name = \"R\u00e9f \u0416 \u3042 \ue000 \ufefe \U0001F600\"\n"
+      "[output]\n"
+      "dir = \"\"\"r\u00e9sultats \\\n   \u00e9t\u00e9\"\"\"\n",
+      "u.toml");
+  EXPECT_EQ(c.name, "R\u00e9f \u0416 \u3042 \ue000 \ufefe \U0001F600");
+  EXPECT_EQ(c.output.dir, "r\u00e9sultats \u00e9t\u00e9");
+  EXPECT_EQ(parse_experiment(dump_experiment(c), "d.toml").name, c.name);
+  EXPECT_EQ(error_of("[fault]\n\"dip_deg\u00e9\" = 1\n"),
+            "exp.toml:2:1: unknown key 'fault.dip_deg\u00e9' (did you mean 'dip_deg'?)");
+  const std::string after = error_of("[fault]\ndip_deg = 60\u00e9\n");
+  EXPECT_EQ(after.rfind("exp.toml:2:13: TOML syntax error: ", 0), 0u) << after;
+  EXPECT_NE(after.find("\u00e9"), std::string::npos) << after;  // the real character, not its stand-in
+  const std::string cjk = error_of("\u3001 = 1\n");
+  EXPECT_EQ(cjk.rfind("exp.toml:1:1: TOML syntax error: ", 0), 0u) << cjk;
+  EXPECT_NE(cjk.find("\u3001"), std::string::npos) << cjk;
+  const std::string col = error_of("name = \"\u00e9\u00e9\u00e9\" x\n");  // columns count characters
+  EXPECT_EQ(col.rfind("exp.toml:1:14: ", 0), 0u) << col;
+}
