@@ -1,0 +1,57 @@
+// Small helpers shared by the engine physics tests.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+#include <vector>
+
+#include "engine/contact_law.h"
+#include "engine/world.h"
+
+namespace scarp::testing {
+
+// A ball material with the given normal stiffness (ks = kn / 3), friction and damping.
+inline BallMaterial material(double kn, double mu, double alpha, double density = 1850.0) {
+  BallMaterial m;
+  m.density = density;
+  m.kn = kn;
+  m.ks = kn / 3.0;
+  m.mu = mu;
+  m.alpha = alpha;
+  return m;
+}
+
+// A fixed wall segment with PFC's 6e12 N/m stiffness and the given friction.
+inline Wall wall(double ax, double ay, double bx, double by, double mu = 0.0, int group = -1) {
+  Wall w;
+  w.ax = ax, w.ay = ay, w.bx = bx, w.by = by;
+  w.mu = mu;
+  w.group = group;
+  return w;
+}
+
+inline double disk_mass(double density, double r) { return density * std::numbers::pi * r * r; }
+
+// Least-squares slope of y against x.
+inline double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) sx += x[k], sy += y[k];
+  const double mx = sx / n, my = sy / n;
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sxy += (x[k] - mx) * (y[k] - my);
+    sxx += (x[k] - mx) * (x[k] - mx);
+  }
+  return sxy / sxx;
+}
+
+// The ball-wall contact record of ball i with wall index wi, or nullptr.
+inline const ContactRecord* wall_contact(const std::vector<ContactRecord>& cs, int i, int wi) {
+  for (const auto& c : cs)
+    if (c.i == i && c.j == -wi - 1) return &c;
+  return nullptr;
+}
+
+}  // namespace scarp::testing
