@@ -104,7 +104,9 @@ struct HingeOptions {
 };
 
 // The two hinges of a flexed layer (see the header comment).  If no ordered pair exists, the
-// strongest extremum of each sense is still reported on its side (the other found = false).
+// strongest candidate of each sense is still reported on its side (e.g. a layer with one
+// hinge so far); if candidates of both senses exist but only in the wrong order, only the
+// stronger one is reported.  found = false for a side without a hinge.
 HingePair find_hinges(Values x_m, Values y_m, const HingeOptions& opt = {});
 // Same, for scattered points (x sorted, repeats allowed) with the curvature evaluated on the
 // grid xe (ascending; e.g. every 1-2 mm).

@@ -104,7 +104,7 @@ TEST(Stress, ShearForcesGiveTheShearStressWithTheDocumentedSigns) {
   EXPECT_NEAR(s.xy_Pa, tau, 1e-9 * tau);
   EXPECT_NEAR(s.yx_Pa, tau, 1e-9 * tau);
   EXPECT_NEAR(s.shear_sym_Pa(), tau, 1e-9 * tau);
-  EXPECT_NEAR(s.major_angle_deg(), 45.0 * (tau > 0 ? 1 : -1) * (5000.0 / (5000.0)), 1e-6);
+  EXPECT_NEAR(s.major_angle_deg(), 45.0, 1e-6);  // equal normal stresses, positive shear
   const Circle c{15 * d, 15 * d, 6 * d};
   EXPECT_NEAR(pfc_circle_stress(L.c, L.x, L.y, L.r, c).shear_sym_Pa(), tau, 0.04 * tau);
 }
