@@ -8,5 +8,6 @@ class App;
 namespace scarp::cli {
 
 void register_bench(CLI::App& app);
+void register_generate(CLI::App& app);
 
 }  // namespace scarp::cli

@@ -16,7 +16,11 @@
 namespace scarp {
 
 
+// Small worlds run on one thread: below this many balls the fork/join costs more than the
+// work.  Results do not depend on the thread count, so this changes only the speed.
 int World::nthreads() const {
+  constexpr std::size_t kSerialBelow = 3000;
+  if (x_.size() < kSerialBelow) return 1;
   return settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
 }
 

@@ -1,0 +1,59 @@
+#include "cli/session.h"
+
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+#include "io/output_dir.h"
+
+namespace scarp::cli {
+
+void add_common_options(CLI::App* cmd, CommonOptions& o) {
+  cmd->add_option("experiment", o.experiment, "experiment file (TOML)")->required();
+  cmd->add_option("--out", o.out, "output folder (overrides output.dir)");
+  cmd->add_option("--threads", o.threads, "OpenMP threads (overrides threads; 0 = all cores)");
+  cmd->add_flag("--force", o.force, "reuse a folder that holds another experiment's results");
+  cmd->add_flag("--quiet", o.quiet, "no progress line");
+  cmd->add_option("--checkpoint-every", o.checkpoint_every_s,
+                  "seconds between checkpoints (overrides output.checkpoint_every_s)");
+}
+
+Session::Session(const CommonOptions& o, const std::string& command) {
+  config = load_experiment(o.experiment);
+  if (!o.out.empty()) config.output.dir = o.out;
+  if (o.threads >= 0) config.threads = o.threads;
+  if (o.checkpoint_every_s >= 0) config.output.checkpoint_every_s = o.checkpoint_every_s;
+  validate_experiment(config, o.experiment);
+  if (config.threads == 0) config.threads = omp_get_max_threads();
+  const std::string toml = dump_experiment(config);
+  const std::string fp = fingerprint(config);
+  const OutputDirMode mode = prepare_output_dir(config.output.dir, toml, fp, o.force);
+  RunInfo info;
+  info.version = SCARP_VERSION;
+  info.command_line = "scarp " + command + " " + o.experiment;
+  info.config_toml = toml;
+  info.fingerprint = fp;
+  info.seed = config.specimen.seed;
+  info.threads = config.threads;
+  info.resumed = mode == OutputDirMode::resume;
+  log = std::make_unique<RunLog>(config.output.dir, info);
+  Progress::Options po;
+  po.mode = o.quiet ? Progress::Mode::quiet : Progress::Mode::automatic;
+  progress = std::make_unique<Progress>(po);
+}
+
+StageContext Session::context(const std::string& sub) const {
+  StageContext c;
+  c.dir = config.output.dir + "/" + sub;
+  std::filesystem::create_directories(c.dir);
+  c.threads = config.threads;
+  c.checkpoint_every_s = config.output.checkpoint_every_s;
+  c.progress = progress.get();
+  c.log = log.get();
+  return c;
+}
+
+}  // namespace scarp::cli

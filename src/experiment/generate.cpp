@@ -1,0 +1,237 @@
+#include "experiment/generate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "engine/errors.h"
+#include "engine/world.h"
+#include "experiment/bed_measure.h"
+#include "experiment/container.h"
+#include "experiment/outputs.h"
+#include "experiment/specimen.h"
+#include "io/progress.h"
+
+namespace scarp {
+
+DepthStiffness depth_stiffness_from(const ContactConfig& c) {
+  DepthStiffness d;
+  d.kn0 = c.kn0_N_m;
+  d.exponent = c.stiffness_exponent;
+  d.kn_over_ks = c.kn_over_ks;
+  d.reference_depth = c.reference_depth_m;
+  d.depth_floor = c.depth_floor_m;
+  d.column_width = c.surface_bin_m;
+  d.stress_dependent = c.stress_dependent;
+  return d;
+}
+
+std::vector<long> counts_for(long n, const std::vector<double>& fractions) {
+  std::vector<long> c(fractions.size());
+  std::vector<std::pair<double, std::size_t>> rem;
+  long used = 0;
+  for (std::size_t k = 0; k < fractions.size(); ++k) {
+    const double exact = fractions[k] * static_cast<double>(n);
+    c[k] = static_cast<long>(std::floor(exact));
+    used += c[k];
+    rem.push_back({exact - std::floor(exact), k});
+  }
+  std::stable_sort(rem.begin(), rem.end(), [](auto a, auto b) { return a.first > b.first; });
+  for (std::size_t q = 0; used < n && q < rem.size(); ++q, ++used) ++c[rem[q].second];
+  return c;
+}
+
+int tag_marker_layers(World& w, double spacing_m, double thickness_m, double surface_m) {
+  int layers = 0;
+  for (int k = 1; k * spacing_m <= surface_m + 0.5 * thickness_m + 1e-12; ++k) layers = k;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    int tag = 0;
+    for (int k = 1; k <= layers; ++k) {
+      const double e = std::min(k * spacing_m, surface_m - 0.5 * thickness_m);
+      if (std::fabs(w.y()[i] - e) <= 0.5 * thickness_m) tag = k;
+    }
+    w.set_tag(i, tag);
+  }
+  return layers;
+}
+
+namespace {
+
+// Uniform in [0, 1) from the top 53 bits: the same numbers with every standard library.
+double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+// Random sequential placement of one layer's disks in [x0, x1] x [y0, y1], none overlapping
+// (a cell grid keeps it O(n)); the largest disks go first.
+void place_layer(World& w, const BallMaterial& mat, const std::vector<double>& radii,
+                 const std::vector<long>& counts, double x0, double x1, double y0, double y1,
+                 std::mt19937_64& rng, int layer) {
+  struct P {
+    double x, y, r;
+  };
+  std::vector<P> placed;
+  const double rmax = *std::max_element(radii.begin(), radii.end());
+  const double h = 2.0 * rmax;
+  const auto gx = static_cast<std::size_t>((x1 - x0) / h) + 1;
+  const auto gy = static_cast<std::size_t>((y1 - y0) / h) + 1;
+  std::vector<std::vector<std::size_t>> grid(gx * gy);
+  std::vector<std::size_t> order(radii.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return radii[a] > radii[b]; });
+  for (std::size_t k : order) {
+    const double r = radii[k];
+    for (long n = 0; n < counts[k]; ++n) {
+      bool ok = false;
+      for (int attempt = 0; attempt < 200000 && !ok; ++attempt) {
+        const double x = x0 + r + uniform01(rng) * (x1 - x0 - 2 * r);
+        const double y = y0 + r + uniform01(rng) * (y1 - y0 - 2 * r);
+        const auto cx = std::min(gx - 1, static_cast<std::size_t>((x - x0) / h));
+        const auto cy = std::min(gy - 1, static_cast<std::size_t>((y - y0) / h));
+        ok = true;
+        for (std::size_t yy = cy > 0 ? cy - 1 : 0; ok && yy <= std::min(gy - 1, cy + 1); ++yy)
+          for (std::size_t xx = cx > 0 ? cx - 1 : 0; ok && xx <= std::min(gx - 1, cx + 1); ++xx)
+            for (std::size_t q : grid[yy * gx + xx]) {
+              const double dx = placed[q].x - x, dy = placed[q].y - y, rr = placed[q].r + r;
+              if (dx * dx + dy * dy < rr * rr) {
+                ok = false;
+                break;
+              }
+            }
+        if (ok) {
+          grid[cy * gx + cx].push_back(placed.size());
+          placed.push_back({x, y, r});
+        }
+      }
+      if (!ok) {
+        std::ostringstream m;
+        m << "generate: cannot place disk " << (n + 1) << " of radius " << r * 1e3
+          << " mm in layer " << layer
+          << " without overlap; lower specimen.disks_per_layer or raise specimen.layer_thickness_m";
+        throw InputError(m.str());
+      }
+    }
+  }
+  for (const P& p : placed) w.add_ball(p.x, p.y, p.r, mat, 0);
+}
+
+}  // namespace
+
+GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(ctx.dir);
+  const SpecimenConfig& sp = c.specimen;
+  const DepthStiffness law = depth_stiffness_from(c.contact);
+  const double stack_top = sp.layers * sp.layer_thickness_m;
+  const BedWindow win = central_window(sp.box_left_m, sp.box_right_m, c.consolidation.central_fraction);
+
+  Checkpointer ckpt(ctx, "generate", "generate");
+  World w;
+  int phase = 1;
+  if (auto payload = ckpt.load()) {
+    std::istringstream in(*payload);
+    std::string line;
+    std::getline(in, line);
+    if (line.rfind("phase = ", 0) != 0) throw RunError(ctx.dir + ": generate checkpoint is malformed");
+    phase = std::stoi(line.substr(8));
+    w.load_state(in);
+    w.set_threads(c.threads);
+    ctx.event("generate", "resumed at step " + std::to_string(w.step_count()) + ", phase " +
+                              std::to_string(phase));
+  } else {
+    World::Settings s;
+    s.g_level = 1.0;
+    s.dt_safety = c.contact.dt_safety;
+    s.threads = c.threads;
+    s.skin = 0.5e-3;
+    w = World(s);
+    add_container(w, container_from(c, stack_top * 1.2 + 0.05));
+    BallMaterial mat;
+    mat.density = sp.density_kg_m3;
+    mat.kn = law.kn0;
+    mat.ks = law.kn0 / law.kn_over_ks;
+    mat.mu = sp.deposition_friction;
+    mat.alpha = c.contact.local_damping;
+    std::mt19937_64 rng(sp.seed);
+    const std::vector<long> counts = counts_for(sp.disks_per_layer, sp.count_fractions);
+    for (int layer = 0; layer < sp.layers; ++layer)
+      place_layer(w, mat, sp.radii_m, counts, sp.box_left_m, sp.box_right_m,
+                  layer * sp.layer_thickness_m, (layer + 1) * sp.layer_thickness_m, rng, layer + 1);
+    apply_depth_stiffness(w, law);
+    ctx.event("generate", "placed " + std::to_string(w.size()) + " disks in " +
+                              std::to_string(sp.layers) + " layers");
+  }
+  auto save = [&](long) {
+    ckpt.maybe([&] {
+      std::ostringstream o;
+      o << "phase = " << phase << "\n";
+      w.save_state(o);
+      return o.str();
+    }, w.step_count());
+  };
+  SettleOptions so;
+  so.ratio_target = sp.settle_ratio;
+  so.max_steps = sp.settle_max_steps;
+  so.stiffness = &law;
+  so.guards.x_min = sp.box_left_m;
+  so.guards.x_max = sp.box_right_m;
+  so.guards.y_min = 0.0;
+  so.guards.y_max = stack_top * 1.2 + 0.05;
+  so.guards.margin_m = 0.01;
+  long steps = 0;
+  if (phase == 1) {
+    so.stage = "generate: settling the deposited layers";
+    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+    steps += settle(w, so, ctx, save).steps;
+    if (ctx.progress) ctx.progress->end();
+    // trim: delete the disks whose centre is above the bed height, restore working friction
+    std::vector<char> cut(w.size(), 0);
+    for (std::size_t i = 0; i < w.size(); ++i) cut[i] = w.y()[i] > sp.height_m;
+    w.remove_balls(cut);
+    for (std::size_t i = 0; i < w.size(); ++i) w.set_ball_friction(i, c.contact.friction);
+    apply_depth_stiffness(w, law);
+    phase = 2;
+    ckpt.maybe([&] {
+      std::ostringstream o;
+      o << "phase = " << phase << "\n";
+      w.save_state(o);
+      return o.str();
+    }, w.step_count(), true);
+    ctx.event("generate", "trimmed to " + std::to_string(w.size()) + " disks");
+  }
+  so.stage = "generate: settling the trimmed bed";
+  if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+  steps += settle(w, so, ctx, save).steps;
+  if (ctx.progress) ctx.progress->end();
+
+  const BedMeasure bm = measure_bed(w, win);
+  tag_marker_layers(w, sp.marker_spacing_m, sp.marker_thickness_m, bm.surface_m);
+
+  GenerateResult r;
+  r.disks = bm.disks;
+  r.solid_fraction = bm.solid_fraction;
+  r.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
+  r.height_m = bm.surface_m;
+  r.coordination = bm.coordination;
+  r.steps = steps;
+  r.specimen_path = ctx.dir + "/specimen.scarp";
+  SpecimenInfo info;
+  info.stage = "generate";
+  info.g_level = 1.0;
+  info.height_m = sp.height_m;
+  info.box_left_m = sp.box_left_m;
+  info.box_right_m = sp.box_right_m;
+  info.surface_m = bm.surface_m;
+  info.seed = sp.seed;
+  save_specimen(r.specimen_path, w, info);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_generate_outputs(c, ctx.dir, w, r);
+  ckpt.remove();
+  ctx.event("generate", "done: " + std::to_string(r.disks) + " disks");
+  return r;
+}
+
+}  // namespace scarp

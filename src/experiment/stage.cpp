@@ -1,0 +1,86 @@
+#include "experiment/stage.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/errors.h"
+#include "engine/world.h"
+#include "io/checkpoint.h"
+#include "io/progress.h"
+#include "io/run_log.h"
+
+namespace scarp {
+
+namespace {
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+void StageContext::event(const std::string& stage, const std::string& text) const {
+  if (log) log->event(stage, text);
+  if (progress) progress->note("[" + stage + "] " + text);
+}
+
+Checkpointer::Checkpointer(const StageContext& ctx, std::string stem, std::string kind)
+    : ctx_(ctx), stem_(std::move(stem)), kind_(std::move(kind)), last_(now_s()) {}
+
+void Checkpointer::maybe(const std::function<std::string()>& save, long step, bool force) {
+  const double t = now_s();
+  if (!force && t - last_ < ctx_.checkpoint_every_s) return;
+  save_checkpoint(ctx_.dir, stem_, kind_, save());
+  last_ = t;
+  if (ctx_.after_checkpoint) ctx_.after_checkpoint(step);
+}
+
+std::optional<std::string> Checkpointer::load() const {
+  return load_checkpoint(ctx_.dir, stem_, kind_, [this](const std::string& m) {
+    if (ctx_.log) ctx_.log->warning(stem_, m);
+    std::fprintf(stderr, "scarp: warning: %s\n", m.c_str());
+  });
+}
+
+void Checkpointer::remove() const {
+  std::error_code ec;
+  std::filesystem::remove(checkpoint_path(ctx_.dir, stem_), ec);
+  std::filesystem::remove(previous_checkpoint_path(ctx_.dir, stem_), ec);
+}
+
+SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
+                    const std::function<void(long)>& checkpoint) {
+  if (o.check_every <= 0) throw std::invalid_argument("settle: check_every must be > 0");
+  const long start = w.step_count();
+  GuardHistory hist;
+  for (;;) {
+    const long s = w.step_count();
+    const long next = (s / o.check_every + 1) * o.check_every;  // absolute multiples
+    w.step(next - s);
+    check_world(w, o.guards, o.stage, &hist);
+    if (o.stiffness) apply_depth_stiffness(w, *o.stiffness);
+    const double ratio = w.diagnostics().unbalanced_ratio;
+    if (ctx.progress) ctx.progress->ratio(w.step_count(), ratio, o.ratio_target);
+    if (ratio < o.ratio_target) return {w.step_count() - start, ratio};
+    if (w.step_count() - start >= o.max_steps) {
+      std::ostringstream m;
+      m << o.stage << ": no equilibrium after " << (w.step_count() - start)
+        << " steps (unbalanced ratio " << ratio << ", target " << o.ratio_target
+        << "); raise settle_max_steps or check the stiffness and damping";
+      throw RunError(m.str());
+    }
+    // not converged: this boundary is a safe point to resume from
+    if (checkpoint) checkpoint(w.step_count());
+  }
+}
+
+std::string kv_line(const std::string& key, double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << key << " = " << v << "\n";
+  return o.str();
+}
+std::string kv_line(const std::string& key, long v) { return key + " = " + std::to_string(v) + "\n"; }
+std::string kv_line(const std::string& key, const std::string& v) { return key + " = " + v + "\n"; }
+
+}  // namespace scarp

@@ -1,0 +1,77 @@
+// What every long stage shares: where it writes, how it reports, how it checkpoints, and the
+// settle-to-equilibrium loop.
+//
+// Determinism: every decision inside a loop (ratio checks, stiffness refreshes, guards, the
+// end of a stage) happens at absolute step counts of the world, never on wall-clock time;
+// checkpoints are written only at those boundaries and only read the state.  So a run that is
+// killed and resumed from its last checkpoint ends bit-identical to one that never stopped.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "engine/guards.h"
+#include "engine/stiffness.h"
+
+namespace scarp {
+
+class World;
+class Progress;
+class RunLog;
+
+struct StageContext {
+  std::string dir;                 // this stage's output folder (created)
+  int threads = 0;
+  double checkpoint_every_s = 60;  // wall-clock seconds between checkpoints (0 = every check)
+  Progress* progress = nullptr;    // may be null (quiet)
+  RunLog* log = nullptr;           // may be null
+  // Test hook: called after each checkpoint is written with the world's step count.
+  std::function<void(long)> after_checkpoint;
+
+  void event(const std::string& stage, const std::string& text) const;
+};
+
+// Writes checkpoints of one stage no more often than the context's interval.
+class Checkpointer {
+ public:
+  Checkpointer(const StageContext& ctx, std::string stem, std::string kind);
+  // Calls save() (which returns the payload) and writes it if the interval has passed or
+  // `force` is set.
+  void maybe(const std::function<std::string()>& save, long step, bool force = false);
+  // The newest valid payload, if any (warnings go to the log and stderr).
+  std::optional<std::string> load() const;
+  void remove() const;  // the stage finished: its checkpoints are no longer needed
+
+ private:
+  const StageContext& ctx_;
+  std::string stem_, kind_;
+  double last_ = -1e300;
+};
+
+struct SettleOptions {
+  std::string stage = "settle";     // for messages and progress
+  double ratio_target = 0.01;       // equilibrium: unbalanced-force ratio below this
+  long check_every = 200;           // steps between ratio checks (at absolute multiples)
+  long max_steps = 2000000;         // RunError beyond this
+  long min_steps = 0;               // settle at least this many steps
+  const DepthStiffness* stiffness = nullptr;  // refresh Eq. 13 at each check when given
+  GuardLimits guards;
+};
+
+struct SettleResult {
+  long steps = 0;       // taken in this call
+  double ratio = 0;     // at the end
+};
+
+// Steps the world until ratio < target at a check.  `checkpoint` (may be empty) is called at
+// every check boundary with the step count, before the ratio is judged.
+SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
+                    const std::function<void(long)>& checkpoint);
+
+// Helpers for stage payloads: key = value text lines (doubles in round-trip precision).
+std::string kv_line(const std::string& key, double v);
+std::string kv_line(const std::string& key, long v);
+std::string kv_line(const std::string& key, const std::string& v);
+
+}  // namespace scarp
