@@ -87,7 +87,9 @@ if(SCARP_BUILD_TESTS)
       target_compile_definitions(test_${layer} PRIVATE
         SCARP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARP_BINARY="$<TARGET_FILE:scarp>")
       add_dependencies(test_${layer} scarp)
-      gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      # passive OpenMP waiting: tests share 2 cores with each other (ctest -j2)
+      gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60
+        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
     endif()
   endforeach()
 endif()

@@ -18,6 +18,7 @@ namespace {
 // below repeats these operations in this order; keep the two in step.
 struct Contact {
   double fx, fy, fs, ti, tj;  // force on j; moments on i and j
+  double fn, nx, ny;
 };
 
 inline Contact contact(const Hot& a, const Hot& b, double kn, double ks, double mu,
@@ -30,7 +31,7 @@ inline Contact contact(const Hot& a, const Hot& b, double kn, double ks, double 
   const double vt = (b.vx - a.vx) * -ny + (b.vy - a.vy) * nx - b.w * aj - a.w * ai;
   const double fn = law::normal_force(kn, ov);
   const double fs = law::shear_force(fs_old, ks, vt * h, mu, fn);
-  return {fn * nx - fs * ny, fn * ny + fs * nx, fs, ai * fs, aj * fs};
+  return {fn * nx - fs * ny, fn * ny + fs * nx, fs, ai * fs, aj * fs, fn, nx, ny};
 }
 
 }  // namespace
@@ -41,6 +42,9 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
     const int i = p.i[k], j = p.j[k];
     const Contact c = contact(hot[i], hot[j], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
     p.fs[k] = c.fs;
+    p.fn[k] = c.fn;
+    p.nx[k] = c.nx;
+    p.ny[k] = c.ny;
     Acc& a = acc[i];
     a.fx = a.fx - c.fx;
     a.fy = a.fy - c.fy;
@@ -57,6 +61,9 @@ void store_pairs_scalar(const Hot* hot, const PairList& p, std::size_t k0, std::
   for (std::size_t k = k0; k < k1; ++k) {
     const Contact c = contact(hot[p.i[k]], hot[p.j[k]], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
     p.fs[k] = c.fs;
+    p.fn[k] = c.fn;
+    p.nx[k] = c.nx;
+    p.ny[k] = c.ny;
     fx[k] = c.fx;
     fy[k] = c.fy;
     ti[k] = -c.ti;
@@ -135,6 +142,9 @@ __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* 
     const __m256d ncap = _mm256_xor_pd(cap, sign);
     fs = _mm256_blendv_pd(fs, ncap, _mm256_cmp_pd(fs, ncap, _CMP_LT_OQ));
     _mm256_storeu_pd(p.fs + k, fs);
+    _mm256_storeu_pd(p.fn + k, fn);
+    _mm256_storeu_pd(p.nx + k, nx);
+    _mm256_storeu_pd(p.ny + k, ny);
     __m256d fx = _mm256_sub_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, ny));
     __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, nx));
     __m256d ti = _mm256_mul_pd(ai, fs);

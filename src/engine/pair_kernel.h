@@ -27,6 +27,9 @@ struct PairList {
   const double* ks;
   const double* mu;
   double* fs;            // shear force history, N (updated)
+  double* fn;            // out: normal force of this step, N (0 when not touching)
+  double* nx;            // out: the unit normal (i to j) this step used
+  double* ny;
 };
 
 // Internal pairs [k0, k1): computes each contact and adds its force into acc (minus on i,

@@ -318,6 +318,9 @@ void World::rebuild_lists() {
   pi_.resize(prow_[n]);
   pj_.resize(prow_[n]);
   pfs_.assign(prow_[n], 0.0);
+  pfn_.assign(prow_[n], 0.0);
+  pnx_.assign(prow_[n], 0.0);
+  pny_.assign(prow_[n], 0.0);
   cj_.resize(crow_[n]);
   ci_.resize(crow_[n]);
   cfs_.assign(crow_[n], 0.0);
@@ -389,6 +392,9 @@ void World::build_cross_adjacency() {
   cfy_.assign(nc, 0.0);
   cti_.assign(nc, 0.0);
   ctj_.assign(nc, 0.0);
+  cfn_.assign(nc, 0.0);
+  cnx_.assign(nc, 0.0);
+  cny_.assign(nc, 0.0);
 }
 
 void World::ensure_lists() {
@@ -430,22 +436,22 @@ void World::refresh_pair_params() {
   params_dirty_ = false;
 }
 
-// Calls f(i, j, nx, ny, overlap, fs) for every touching ball-ball pair (internal, then cross),
-// at the current positions.
+// Calls f(i, j, nx, ny, fn, fs) for every ball-ball pair that touched at the last step, with
+// the normal and forces that step used (internal pairs, then cross pairs).
 template <class F>
 void World::for_each_touching_pair(F&& f) const {
   const std::size_t n = size();
-  if (prow_.size() != n + 1 || crow_.size() != n + 1) return;
-  auto one = [&](std::size_t i, int j, double fs) {
-    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= rs * rs || d2 == 0.0) return;
-    const double d = std::sqrt(d2);
-    f(i, static_cast<std::size_t>(j), dx / d, dy / d, rs - d, fs);
-  };
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) one(i, pj_[k], pfs_[k]);
-  for (std::size_t k = 0; k < cj_.size(); ++k) one(static_cast<std::size_t>(ci_[k]), cj_[k], cfs_[k]);
+  if (prow_.size() != n + 1 || crow_.size() != n + 1 || pfn_.size() != pj_.size() ||
+      cfn_.size() != cj_.size())
+    return;
+  for (std::size_t k = 0; k < pj_.size(); ++k)
+    if (pfn_[k] > 0.0)
+      f(static_cast<std::size_t>(pi_[k]), static_cast<std::size_t>(pj_[k]), pnx_[k], pny_[k], pfn_[k],
+        pfs_[k]);
+  for (std::size_t k = 0; k < cj_.size(); ++k)
+    if (cfn_[k] > 0.0)
+      f(static_cast<std::size_t>(ci_[k]), static_cast<std::size_t>(cj_[k]), cnx_[k], cny_[k], cfn_[k],
+        cfs_[k]);
 }
 
 // Automatic step (PFC): per ball, sqrt(m / k_tran) and sqrt(I / k_rot) with the summed
@@ -456,10 +462,14 @@ void World::refresh_dt() {
   ensure_lists();
   const std::size_t n = size();
   std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  for_each_touching_pair([&](std::size_t i, std::size_t j, double, double, double, double) {
+  auto touching = [&](std::size_t i, std::size_t j) {
+    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
+    if (dx * dx + dy * dy >= rs * rs) return;
     const double kn = law::series(kn_[i], kn_[j]), ks = law::series(ks_[i], ks_[j]);
     kt[i] += kn, kt[j] += kn, kr[i] += ks, kr[j] += ks;
-  });
+  };
+  for (std::size_t k = 0; k < pj_.size(); ++k) touching(pi_[k], pj_[k]);
+  for (std::size_t k = 0; k < cj_.size(); ++k) touching(ci_[k], cj_[k]);
   double dtmin = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     if (inv_m_[i] == 0.0) continue;
@@ -518,10 +528,11 @@ void World::step(long nsteps) {
     const double* __restrict CFY = cfy_.data();
     const std::size_t* __restrict CAO = cadj_off_.data();
     const std::uint32_t* __restrict CA = cadj_.data();
-    const kernel::PairList internal{pi_.data(), pj_.data(), pkn_.data(), pks_.data(), pmu_.data(),
-                                    pfs_.data()};
-    const kernel::PairList cross{ci_.data(), cj_.data(), ckn_.data(), cks_.data(), cmu_.data(),
-                                 cfs_.data()};
+    const kernel::PairList internal{pi_.data(),  pj_.data(),  pkn_.data(), pks_.data(),
+                                    pmu_.data(), pfs_.data(), pfn_.data(), pnx_.data(),
+                                    pny_.data()};
+    const kernel::PairList cross{ci_.data(),  cj_.data(),  ckn_.data(), cks_.data(), cmu_.data(),
+                                 cfs_.data(), cfn_.data(), cnx_.data(), cny_.data()};
     const bool avx2 = kind_ == kernel::Kind::avx2;
     constexpr std::size_t kCrossBlock = 256;
     const std::size_t ncb = (nc + kCrossBlock - 1) / kCrossBlock;
@@ -691,8 +702,8 @@ Diagnostics World::diagnostics() const {
     sf2 += f * f;
     fmax = std::max(fmax, f);
   };
-  for_each_touching_pair([&](std::size_t i, std::size_t j, double, double, double ov, double fs) {
-    add(law::normal_force(law::series(kn_[i], kn_[j]), ov), fs);
+  for_each_touching_pair([&](std::size_t, std::size_t, double, double, double fn, double fs) {
+    add(fn, fs);
     ++cbb;
   });
   for (std::size_t e = 0; e < wfn_.size(); ++e)
@@ -723,7 +734,7 @@ Diagnostics World::diagnostics() const {
 
 std::vector<ContactRecord> World::contacts() const {
   std::vector<ContactRecord> out;
-  for_each_touching_pair([&](std::size_t i, std::size_t j, double nx, double ny, double ov,
+  for_each_touching_pair([&](std::size_t i, std::size_t j, double nx, double ny, double fn,
                              double fs) {
     ContactRecord c;
     c.i = static_cast<int>(i);
@@ -732,10 +743,12 @@ std::vector<ContactRecord> World::contacts() const {
     c.ly = y_[j] - y_[i];
     c.nx = nx;
     c.ny = ny;
+    // contact point from the current positions along the normal the step used
+    const double ov = r_[i] + r_[j] - std::hypot(c.lx, c.ly);
     const double ai = r_[i] - 0.5 * ov;
     c.cx = x_[i] + ai * nx;
     c.cy = y_[i] + ai * ny;
-    c.fn = law::normal_force(law::series(kn_[i], kn_[j]), ov);
+    c.fn = fn;
     c.fs = fs;
     out.push_back(c);
   });
@@ -753,10 +766,12 @@ std::vector<ContactRecord> World::contacts() const {
       if (!(d > 0.0)) continue;
       c.nx = dx / d;
       c.ny = dy / d;
-      c.cx = cx;
-      c.cy = cy;
-      c.lx = cx - x_[i];  // from the ball centre to the contact point
-      c.ly = cy - y_[i];
+      // the contact point sits mid-overlap, at the lever arm r - overlap/2 the step uses
+      const double arm = r_[i] - 0.5 * (r_[i] - d);
+      c.cx = x_[i] - arm * c.nx;
+      c.cy = y_[i] - arm * c.ny;
+      c.lx = c.cx - x_[i];  // from the ball centre to the contact point
+      c.ly = c.cy - y_[i];
       c.fn = wfn_[e];
       c.fs = wfs_[e];
       out.push_back(c);
@@ -818,7 +833,10 @@ std::uint64_t World::state_hash() const {
 void World::save_state(std::ostream& o) const {
   const std::uint32_t magic = 0x53435257;  // "SCRW"
   put(o, magic);
-  put(o, settings_);
+  // field by field: a struct's padding bytes must not reach the file
+  put(o, settings_.g_level), put(o, settings_.g0), put(o, settings_.dt_safety);
+  put(o, settings_.fixed_dt), put(o, settings_.dt_refresh_steps), put(o, settings_.skin);
+  put(o, settings_.threads);
   put(o, time_), put(o, steps_), put(o, rebuilds_), put(o, next_id_), put(o, dt_);
   put(o, dt_age_), put(o, max_disp2_);
   const std::uint8_t flags = static_cast<std::uint8_t>((dt_dirty_ ? 1 : 0) | (lists_dirty_ ? 2 : 0));
@@ -829,7 +847,9 @@ void World::save_state(std::ostream& o) const {
   put_vec(o, mu_), put_vec(o, alpha_), put_vec(o, rho_), put_vec(o, tag_), put_vec(o, id_);
   put_vec(o, xref_), put_vec(o, yref_), put_vec(o, wall_disp_);
   put_vec(o, part_), put_vec(o, prow_), put_vec(o, pj_), put_vec(o, pfs_);
+  put_vec(o, pfn_), put_vec(o, pnx_), put_vec(o, pny_);
   put_vec(o, crow_), put_vec(o, ci_), put_vec(o, cj_), put_vec(o, cfs_);
+  put_vec(o, cfn_), put_vec(o, cnx_), put_vec(o, cny_);
   put_vec(o, wrow_), put_vec(o, wwall_), put_vec(o, wfs_), put_vec(o, wfn_);
   put_vec(o, walls_);
   put_vec(o, groups_);
@@ -840,7 +860,9 @@ void World::load_state(std::istream& in) {
   get(in, magic);
   if (magic != 0x53435257) throw std::runtime_error("not a scarp world state");
   World w;
-  get(in, w.settings_);
+  get(in, w.settings_.g_level), get(in, w.settings_.g0), get(in, w.settings_.dt_safety);
+  get(in, w.settings_.fixed_dt), get(in, w.settings_.dt_refresh_steps), get(in, w.settings_.skin);
+  get(in, w.settings_.threads);
   get(in, w.time_), get(in, w.steps_), get(in, w.rebuilds_), get(in, w.next_id_), get(in, w.dt_);
   get(in, w.dt_age_), get(in, w.max_disp2_);
   std::uint8_t flags = 0;
@@ -853,7 +875,10 @@ void World::load_state(std::istream& in) {
   get_vec(in, w.alpha_, L), get_vec(in, w.rho_, L), get_vec(in, w.tag_, L), get_vec(in, w.id_, L);
   get_vec(in, w.xref_, L), get_vec(in, w.yref_, L), get_vec(in, w.wall_disp_, L);
   get_vec(in, w.part_, L), get_vec(in, w.prow_, L), get_vec(in, w.pj_, L), get_vec(in, w.pfs_, L);
+  get_vec(in, w.pfn_, L), get_vec(in, w.pnx_, L), get_vec(in, w.pny_, L);
   get_vec(in, w.crow_, L), get_vec(in, w.ci_, L), get_vec(in, w.cj_, L), get_vec(in, w.cfs_, L);
+  std::vector<double> cfn, cnx, cny;
+  get_vec(in, cfn, L), get_vec(in, cnx, L), get_vec(in, cny, L);
   get_vec(in, w.wrow_, L), get_vec(in, w.wwall_, L), get_vec(in, w.wfs_, L), get_vec(in, w.wfn_, L);
   get_vec(in, w.walls_, L);
   get_vec(in, w.groups_, L);
@@ -872,6 +897,9 @@ void World::load_state(std::istream& in) {
       !csr(w.prow_, w.pj_.size()) || !csr(w.crow_, w.cj_.size()) ||
       !csr(w.wrow_, w.wwall_.size()) || w.pfs_.size() != w.pj_.size() ||
       w.ci_.size() != w.cj_.size() || w.cfs_.size() != w.cj_.size() ||
+      w.pfn_.size() != w.pj_.size() || w.pnx_.size() != w.pj_.size() ||
+      w.pny_.size() != w.pj_.size() || cfn.size() != w.cj_.size() ||
+      cnx.size() != w.cj_.size() || cny.size() != w.cj_.size() ||
       w.wfs_.size() != w.wwall_.size() || w.wfn_.size() != w.wwall_.size() ||
       w.wall_disp_.size() != w.walls_.size() || w.part_.size() != kPartitions + 1)
     throw std::runtime_error("world state arrays are inconsistent");
@@ -902,6 +930,7 @@ void World::load_state(std::istream& in) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = w.prow_[i]; k < w.prow_[i + 1]; ++k) w.pi_[k] = static_cast<int>(i);
   w.build_cross_adjacency();
+  w.cfn_ = std::move(cfn), w.cnx_ = std::move(cnx), w.cny_ = std::move(cny);
   w.hot_dirty_ = true;
   const std::size_t nw = w.wwall_.size();
   w.wfx_.assign(nw, 0.0);

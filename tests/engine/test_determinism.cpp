@@ -159,16 +159,7 @@ TEST(Determinism, SaveLoadRoundTripContinuesBitIdentically) {
 }
 
 TEST(Determinism, SavedBytesAreAFunctionOfTheState) {
-  // ENGINE BUG (src/engine/world.cpp at d4288c3): save_state() writes World::Settings with one
-  // raw put(o, settings_), padding included: sizeof(Settings) = 56, of which bytes 36-39 (after
-  // the int dt_refresh_steps) and 52-55 (after the int threads) are padding with indeterminate
-  // contents.  So saving, loading and saving again gives other bytes (stream bytes 56-57 read
-  // ff 7f, then 00 00), checkpoints of identical states can differ (and their checksums),
-  // and memory checkers flag a write of uninitialised memory.  The state itself round-trips
-  // (the test above).  Fix: write and read the Settings fields one by one.
-  // Set SCARP_RUN_ENGINE_BUG_TESTS=1 to run it.
-  if (!std::getenv("SCARP_RUN_ENGINE_BUG_TESTS"))
-    GTEST_SKIP() << "ENGINE BUG: save_state writes the padding bytes of World::Settings";
+  // Regression test: the Settings are written field by field (no padding bytes).
   World b;
   load(b, settled_state());
   b.set_threads(1);

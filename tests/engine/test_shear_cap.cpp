@@ -95,19 +95,7 @@ TEST(ShearCap, NeverExceededInADraggedColumn) {
 // Records whose magnitudes or set of contacts differ from the step's (fn from the new overlap,
 // say) break this, as they break the Coulomb cap above.
 TEST(ContactRecords, ObeyCoulombAndSumToTheUnbalancedForce) {
-  // ENGINE BUG (src/engine/world.cpp at d4288c3): World::contacts() and diagnostics() get the
-  // ball-ball pairs from for_each_touching_pair(), which recomputes the normal, the overlap
-  // and hence fn from the positions AFTER the step, while fs is the shear force the step
-  // computed from the positions before it.  So a record can have |fs| > mu fn (here: contact
-  // 3-9 at step 1605, |fs| = 0.1055 N against mu fn = 0.0820 N), the records do not add up to
-  // the forces that moved the balls (ball 3 at step 1600: records give (0.068, -0.763) N, its
-  // unbalanced force is (-0.112, -2.296) N), contacts that acted in the step but have just
-  // separated are missing, and the counts, mean force and unbalanced ratio of diagnostics()
-  // mix two time levels.  (The ball-wall records use the stored wfn_ and are consistent.)
-  // Fix: store fn (and n) per pair in the step, or report from the positions the step used.
-  // Set SCARP_RUN_ENGINE_BUG_TESTS=1 to run it.
-  if (!std::getenv("SCARP_RUN_ENGINE_BUG_TESTS"))
-    GTEST_SKIP() << "ENGINE BUG: contacts() mixes fn from the new positions with the step's fs";
+  // Regression test: the records come from the forces the step used.
   World::Settings s;
   s.threads = 1;
   World w(s);

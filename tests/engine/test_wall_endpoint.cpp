@@ -40,8 +40,12 @@ void endpoint_case(const Wall& wl, double ex, double ey, double phi_deg) {
   EXPECT_NEAR(c.ny, dy / d, 1e-12);
   EXPECT_NEAR(c.nx, ux, 1e-9);
   EXPECT_NEAR(c.ny, uy, 1e-9);
-  EXPECT_NEAR(c.cx, ex, 1e-15);
-  EXPECT_NEAR(c.cy, ey, 1e-15);
+  // the contact point sits mid-overlap (the ball reaches ov past the endpoint, into the
+  // wall), at the lever arm r - overlap/2 the engine uses
+  const double ov_now = r - std::hypot(w.x()[0] - ex, w.y()[0] - ey);
+  EXPECT_NEAR(c.cx, ex - 0.5 * ov_now * c.nx, 1e-15);
+  EXPECT_NEAR(c.cy, ey - 0.5 * ov_now * c.ny, 1e-15);
+  EXPECT_NEAR(std::hypot(c.cx - w.x()[0], c.cy - w.y()[0]), r - 0.5 * ov_now, 1e-15);
   EXPECT_NEAR(c.fn, fn_expected, 1e-8 * fn_expected);
   EXPECT_NEAR(c.fn, law::series(kn, wl.kn) * ov, 1e-6 * c.fn);
   EXPECT_EQ(c.fs, 0.0);  // at rest: no tangential displacement yet
@@ -102,6 +106,6 @@ TEST(WallEndpoint, FaceContactUsesFaceNormal) {
   EXPECT_NEAR(cs[0].nx, 0.0, 1e-15);
   EXPECT_NEAR(cs[0].ny, 1.0, 1e-15);
   EXPECT_NEAR(cs[0].cx, 0.004, 1e-15);
-  EXPECT_NEAR(cs[0].cy, 0.0, 1e-15);
+  EXPECT_NEAR(cs[0].cy, -0.5 * (r - w.y()[0]), 1e-15);  // mid-overlap, inside the wall
   EXPECT_NEAR(cs[0].fn, law::series(kn, wl.kn) * ov, 1e-8 * cs[0].fn);
 }
