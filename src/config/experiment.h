@@ -20,7 +20,10 @@ struct SpecimenConfig {            // [specimen]  (MODEL.md sections 3, 4, 6)
   int disks_per_layer = 1578;
   double density_kg_m3 = 1850.0;   // disk density rho
   double target_unit_weight_kN_m3 = 0.0;  // > 0: derive rho from this and the solid fraction
-  double deposition_friction = 0.73;      // disk-disk friction while settling (lower = denser)
+  // [decision] frictionless deposition: the paper's 28 759 disks in 1000 x 200 mm imply a solid
+  // fraction of 0.846, which a bed settled with mu = 0.73 cannot reach (about 0.78); the working
+  // friction is restored after trimming, before the second settling.
+  double deposition_friction = 0.0;       // disk-disk friction while settling (lower = denser)
   double settle_ratio = 0.01;             // "equilibrium": unbalanced-force ratio below this
   long settle_max_steps = 2000000;        // give up (an error) after this many steps
   double marker_spacing_m = 0.020;        // marker layers at 20, 40, ..., 200 mm

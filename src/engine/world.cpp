@@ -112,6 +112,16 @@ void World::refresh_hot() {
 
 void World::set_ball_damping(std::size_t i, double alpha) { alpha_[i] = alpha; }
 
+void World::set_ball_density(std::size_t i, double rho) {
+  if (!(rho > 0.0) || !std::isfinite(rho)) throw std::invalid_argument("ball density must be > 0");
+  const double m = rho * std::numbers::pi * r_[i] * r_[i];
+  rho_[i] = rho;
+  m_[i] = m;
+  inv_m_[i] = 1.0 / m;
+  inv_i_[i] = 2.0 / (m * r_[i] * r_[i]);
+  dt_dirty_ = true;
+}
+
 void World::set_wall_friction(std::size_t w, double mu) { walls_[w].mu = mu; }
 
 void World::remove_balls(const std::vector<char>& remove) {

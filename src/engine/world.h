@@ -103,6 +103,7 @@ class World {
   void set_ball_friction(std::size_t i, double mu);
   void set_ball_velocity(std::size_t i, double vx, double vy, double w);
   void set_ball_damping(std::size_t i, double alpha);
+  void set_ball_density(std::size_t i, double rho);  // mass and inertia follow
   void set_wall_friction(std::size_t w, double mu);
 
   // ----- stepping -----

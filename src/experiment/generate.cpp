@@ -202,10 +202,27 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
     }, w.step_count(), true);
     ctx.event("generate", "trimmed to " + std::to_string(w.size()) + " disks");
   }
-  so.stage = "generate: settling the trimmed bed";
-  if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-  steps += settle(w, so, ctx, save).steps;
-  if (ctx.progress) ctx.progress->end();
+  if (phase == 2) {
+    so.stage = "generate: settling the trimmed bed";
+    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+    steps += settle(w, so, ctx, save).steps;
+    if (ctx.progress) ctx.progress->end();
+    // optional: the disk density that gives the target unit weight at this solid fraction
+    if (sp.target_unit_weight_kN_m3 > 0.0) {
+      const double sf = measure_bed(w, win).solid_fraction;
+      const double rho = sp.target_unit_weight_kN_m3 * 1e3 / (9.81 * sf);
+      for (std::size_t i = 0; i < w.size(); ++i) w.set_ball_density(i, rho);
+      ctx.event("generate", "density set to " + std::to_string(rho) +
+                                " kg/m^3 for the target unit weight; settling again");
+      phase = 3;
+    }
+  }
+  if (phase == 3) {
+    so.stage = "generate: settling at the target unit weight";
+    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+    steps += settle(w, so, ctx, save).steps;
+    if (ctx.progress) ctx.progress->end();
+  }
 
   const BedMeasure bm = measure_bed(w, win);
   tag_marker_layers(w, sp.marker_spacing_m, sp.marker_thickness_m, bm.surface_m);
