@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("scarp ") + SCARP_VERSION);
   scarp::cli::register_bench(app);
+  scarp::cli::register_generate(app);
   // An unknown command word: name it (CLI11 would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
