@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The shared benchmark, side by side with its peer in one sitting on one machine:
+# LAMMPS (Debian package lammps) on 1 and 2 MPI ranks, scarp on 1 and 2 threads.
+# Prints particle-steps per second of each and the ratios the engine issue asks for.
+#   bench/compare_lammps.sh [steps]      (default 20000, the shared case)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+steps=${1:-20000}
+shared=${SCARP_SHARED:-../shared/bench}
+[ -f "$shared/bed30k.csv" ] || { echo "compare_lammps: $shared/bed30k.csv not found (set SCARP_SHARED)" >&2; exit 2; }
+if ! command -v lmp >/dev/null; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq lammps openmpi-bin >&2
+fi
+scripts/setup.sh release >&2
+work=$(mktemp -d)
+cp "$shared"/* "$work/"
+n=$(($(wc -l < "$shared/bed30k.csv") - 1))
+lmp_rate() {  # ranks
+  local out
+  if [ "$1" -eq 1 ]; then
+    out=$(cd "$work" && lmp -in bench2d.in -log none -var steps "$steps")
+  else
+    out=$(cd "$work" && mpirun --allow-run-as-root -np "$1" lmp -in bench2d.in -log none -var steps "$steps")
+  fi
+  local t
+  t=$(echo "$out" | sed -n 's/^Loop time of \([0-9.e+-]*\) on .*/\1/p' | tail -1)
+  python3 -c "print($n * $steps / $t)"
+}
+scarp_rate() {  # threads
+  build/release/scarp bench --bed "$shared/bed30k.csv" --steps "$steps" --threads "$1" --json |
+    python3 -c "import json,sys; d=json.load(sys.stdin); print(d['particle_steps_per_s'], d['mean_contacts'], d['peak_rss_bytes_per_particle'])"
+}
+echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p')"
+l1=$(lmp_rate 1); echo "lammps 1 rank:   $l1 particle-steps/s"
+l2=$(lmp_rate 2); echo "lammps 2 ranks:  $l2 particle-steps/s"
+read -r s1 c1 m1 <<<"$(scarp_rate 1)"; echo "scarp 1 thread:  $s1 particle-steps/s (contacts/disk $c1, peak RSS $m1 B/particle)"
+read -r s2 c2 m2 <<<"$(scarp_rate 2)"; echo "scarp 2 threads: $s2 particle-steps/s (contacts/disk $c2, peak RSS $m2 B/particle)"
+python3 - "$l1" "$l2" "$s1" "$s2" "$m1" "$m2" <<'PY'
+import sys
+l1, l2, s1, s2, m1, m2 = map(float, sys.argv[1:])
+print(f"scarp 1 thread / lammps 1 rank:   {s1 / l1:.2f}  (target >= 3)")
+print(f"scarp 2 threads / scarp 1 thread: {s2 / s1:.2f}  (target >= 1.7)")
+print(f"scarp 2 threads / lammps 2 ranks: {s2 / l2:.2f}")
+print(f"peak memory per particle:         {max(m1, m2):.0f} B  (target <= 1024)")
+PY
+rm -rf "$work"
