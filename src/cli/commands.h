@@ -9,5 +9,7 @@ namespace scarp::cli {
 
 void register_bench(CLI::App& app);
 void register_generate(CLI::App& app);
+void register_consolidate(CLI::App& app);
+void register_calibrate(CLI::App& app);
 
 }  // namespace scarp::cli

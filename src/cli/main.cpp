@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("scarp ") + SCARP_VERSION);
   scarp::cli::register_bench(app);
   scarp::cli::register_generate(app);
+  scarp::cli::register_consolidate(app);
+  scarp::cli::register_calibrate(app);
   // An unknown command word: name it (CLI11 would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

@@ -1,0 +1,54 @@
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/session.h"
+#include "experiment/calibrate.h"
+
+namespace scarp::cli {
+
+void register_calibrate(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto specimen = std::make_shared<std::string>();
+  auto* c = app.add_subcommand(
+      "calibrate",
+      "Calibrate the contact stiffness: Eqs. 5-9, then consolidation sweeps of Kn0 and m "
+      "against the measured settlements (paper Figs. 15-16)");
+  add_common_options(c, *o);
+  c->add_option("--specimen", *specimen,
+                "the 1 g bed (default <output.dir>/generate/specimen.scarp)");
+  c->callback([o, specimen] {
+    Session s(*o, "calibrate");
+    CalibrateOptions co;
+    co.specimen_path = *specimen;
+    const CalibrateResult r = run_calibrate(s.config, s.context("calibrate"), co);
+    for (const std::string& l : r.analytic.lines) std::printf("%s\n", l.c_str());
+    std::printf("Measured settlements: %s", r.measured_source == "eq2"
+                                                 ? "Eq. 2 (calibration.B_kPa, calibration.m)"
+                                                 : r.measured_source.c_str());
+    if (r.fit.ok)
+      std::printf("; Eq. 2 fitted to them: B %.0f kPa, m %.3f (RMS %.4f mm)", r.fit.B_kPa,
+                  r.fit.m, r.fit.rms_m * 1e3);
+    std::printf("\n");
+    if (r.column_width_m > 0)
+      std::printf("Calibrated on a column %.1f mm wide cut from the middle of the bed\n",
+                  r.column_width_m * 1e3);
+    std::printf("%12s %6s %8s %14s %10s %10s %8s\n", "Kn0_N_m", "m", "sweeps", "rms_error_mm",
+                "relative", "steps", "s");
+    for (std::size_t k = 0; k < r.pairs.size(); ++k) {
+      const CalibrationPair& p = r.pairs[k];
+      std::printf("%12.4g %6g %8s %14.4f %10.3f %10ld %8.1f%s%s\n", p.kn0_N_m, p.m,
+                  p.kn0_sweep && p.m_sweep ? "Kn0,m" : (p.kn0_sweep ? "Kn0" : "m"),
+                  p.error.rms_mm, p.error.relative, p.steps, p.seconds,
+                  p.reused ? " (earlier run)" : "", k == r.best ? "  <- best" : "");
+    }
+    const CalibrationPair& b = r.pairs[r.best];
+    std::printf("best: Kn0 %.4g N/m, m %g (RMS %.4f mm); the paper's: Kn0 0.5e7 N/m, m 0.4\n",
+                b.kn0_N_m, b.m, b.error.rms_mm);
+    std::printf("results: %s/calibrate\n", s.root().c_str());
+  });
+}
+
+}  // namespace scarp::cli

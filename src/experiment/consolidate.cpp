@@ -1,0 +1,651 @@
+#include "experiment/consolidate.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "analysis/calibration.h"
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+#include "engine/world.h"
+#include "experiment/bed_measure.h"
+#include "experiment/generate.h"
+#include "experiment/outputs.h"
+#include "experiment/specimen.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/progress.h"
+#include "output/json.h"
+#include "output/plot.h"
+
+namespace scarp {
+
+std::string g_label(double g_level) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", g_level);  // as the fault stage names its folders
+  return buf;
+}
+
+long cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
+                double wall_ks_N_m, double wall_mu) {
+  const double lo = x_mid_m - 0.5 * width_m, hi = x_mid_m + 0.5 * width_m;
+  std::vector<char> cut(w.size(), 0);
+  long removed = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double x = w.x()[i], r = w.radius()[i];
+    cut[i] = (x - r < lo || x + r > hi) ? 1 : 0;
+    removed += cut[i];
+  }
+  w.remove_balls(cut);
+  auto wall = [&](double x, int label) {
+    Wall wl;
+    wl.ax = x, wl.ay = 0.0, wl.bx = x, wl.by = top_m;
+    wl.kn = wall_kn_N_m, wl.ks = wall_ks_N_m, wl.mu = wall_mu;
+    wl.group = -1;
+    wl.label = label;
+    w.add_wall(wl);
+  };
+  wall(lo, 6);
+  wall(hi, 7);
+  return removed;
+}
+
+namespace {
+
+using analysis::kNaN;
+using analysis::StressSample;
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// ----- checkpoint payload: text header, then the World state -----
+
+constexpr const char* kPayloadTag = "consolidate-checkpoint = 1";
+
+std::vector<double> fields(const LevelResult& r) {
+  return {r.g_level,       r.surface_m,        r.settlement_m,     r.measured_m,
+          r.sigma_mid_kPa, r.M_kPa,            r.M_sigma_kPa,      r.M_eq2_kPa,
+          r.M_secant_kPa,  r.K0,               r.stress_error_rel, r.stress_error_kPa,
+          r.unit_weight_kN_m3, r.solid_fraction, r.ratio,          static_cast<double>(r.steps),
+          r.seconds};
+}
+constexpr std::size_t kRecordFields = 17;
+
+LevelResult from_fields(const std::vector<double>& f) {
+  LevelResult r;
+  r.g_level = f[0], r.surface_m = f[1], r.settlement_m = f[2], r.measured_m = f[3];
+  r.sigma_mid_kPa = f[4], r.M_kPa = f[5], r.M_sigma_kPa = f[6], r.M_eq2_kPa = f[7];
+  r.M_secant_kPa = f[8], r.K0 = f[9], r.stress_error_rel = f[10], r.stress_error_kPa = f[11];
+  r.unit_weight_kN_m3 = f[12], r.solid_fraction = f[13], r.ratio = f[14];
+  r.steps = static_cast<long>(f[15]);
+  r.seconds = f[16];
+  return r;
+}
+
+std::vector<double> fields(const StressSample& s) {
+  return {s.y_m, s.depth_m, s.sigma_v_kPa, s.sigma_h_kPa, s.tau_kPa, s.K0, s.geostatic_kPa,
+          static_cast<double>(s.contacts)};
+}
+constexpr std::size_t kSampleFields = 8;
+
+StressSample sample_from(const std::vector<double>& f) {
+  StressSample s;
+  s.y_m = f[0], s.depth_m = f[1], s.sigma_v_kPa = f[2], s.sigma_h_kPa = f[3], s.tau_kPa = f[4];
+  s.K0 = f[5], s.geostatic_kPa = f[6];
+  s.contacts = static_cast<std::size_t>(f[7]);
+  return s;
+}
+
+void put_numbers(std::ostream& o, const std::vector<double>& v) {
+  char buf[40];
+  for (double x : v) {
+    auto [p, ec] = std::to_chars(buf, buf + sizeof buf, x);  // shortest round trip; "nan"
+    (void)ec;
+    o << ' ';
+    o.write(buf, p - buf);
+  }
+  o << '\n';
+}
+
+std::vector<double> get_numbers(const std::string& line, std::size_t expect,
+                                const std::string& where) {
+  std::istringstream in(line);
+  std::vector<double> v;
+  std::string tok;
+  while (in >> tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);  // reads nan and inf too
+    if (end != tok.c_str() + tok.size()) throw RunError(where + ": malformed number '" + tok + "'");
+    v.push_back(x);
+  }
+  if (v.size() != expect) throw RunError(where + ": malformed record");
+  return v;
+}
+
+struct LevelState {
+  std::size_t next_level = 0;
+  bool started = false;
+  long level_start_step = 0;
+  double level_seconds = 0;
+  std::vector<LevelResult> records;
+  std::vector<std::vector<StressSample>> profiles;
+};
+
+std::string encode(const LevelState& p, const World& w) {
+  std::ostringstream o;
+  o.precision(17);
+  o << kPayloadTag << "\nnext_level = " << p.next_level << "\nstarted = " << (p.started ? 1 : 0)
+    << "\nlevel_start_step = " << p.level_start_step << "\nlevel_seconds = " << p.level_seconds
+    << "\nrecords = " << p.records.size() << "\n";
+  for (std::size_t k = 0; k < p.records.size(); ++k) {
+    o << "rec";
+    put_numbers(o, fields(p.records[k]));
+    o << "samples = " << p.profiles[k].size() << "\n";
+    for (const StressSample& s : p.profiles[k]) {
+      o << "smp";
+      put_numbers(o, fields(s));
+    }
+  }
+  o << "end\n";
+  w.save_state(o);
+  return o.str();
+}
+
+LevelState decode(const std::string& payload, World& w, const std::string& where) {
+  std::istringstream in(payload);
+  LevelState p;
+  std::string line;
+  auto next = [&](const std::string& key) {
+    if (!std::getline(in, line) || line.rfind(key, 0) != 0)
+      throw RunError(where + ": consolidate checkpoint is malformed (expected '" + key + "')");
+    return line.substr(key.size());
+  };
+  next(kPayloadTag);
+  try {
+    p.next_level = std::stoul(next("next_level = "));
+    p.started = std::stoi(next("started = ")) != 0;
+    p.level_start_step = std::stol(next("level_start_step = "));
+    p.level_seconds = std::stod(next("level_seconds = "));
+    const std::size_t n = std::stoul(next("records = "));
+    for (std::size_t k = 0; k < n; ++k) {
+      p.records.push_back(from_fields(get_numbers(next("rec"), kRecordFields, where)));
+      const std::size_t m = std::stoul(next("samples = "));
+      p.profiles.emplace_back();
+      for (std::size_t q = 0; q < m; ++q)
+        p.profiles.back().push_back(sample_from(get_numbers(next("smp"), kSampleFields, where)));
+    }
+  } catch (const std::logic_error&) {
+    throw RunError(where + ": consolidate checkpoint is malformed");
+  }
+  next("end");
+  w.load_state(in);
+  return p;
+}
+
+// ----- measurements -----
+
+struct ProfileStats {
+  double K0 = kNaN, err_rel = kNaN, err_kPa = kNaN;
+};
+
+ProfileStats profile_stats(const std::vector<StressSample>& s) {
+  double k0 = 0, er = 0, ek = 0;
+  long n = 0;
+  for (const StressSample& p : s) {
+    if (!(p.depth_m >= kStressProfileMinDepth_m - 1e-12) || !(p.geostatic_kPa > 0) ||
+        !std::isfinite(p.sigma_v_kPa) || !std::isfinite(p.K0))
+      continue;
+    k0 += p.K0;
+    const double d = p.sigma_v_kPa - p.geostatic_kPa;
+    er += (d / p.geostatic_kPa) * (d / p.geostatic_kPa);
+    ek += d * d;
+    ++n;
+  }
+  ProfileStats r;
+  if (n) {
+    const double dn = static_cast<double>(n);
+    r.K0 = k0 / dn;
+    r.err_rel = std::sqrt(er / dn);
+    r.err_kPa = std::sqrt(ek / dn);
+  }
+  return r;
+}
+
+// Circle centres from one radius below the surface down to one radius above the base, top
+// first (ascending depth).
+std::vector<double> profile_elevations(double surface_m, double radius_m, int points) {
+  const double lo = radius_m, hi = std::max(radius_m, surface_m - radius_m);
+  std::vector<double> y;
+  if (points <= 1) return {0.5 * (lo + hi)};
+  for (int k = 0; k < points; ++k)
+    y.push_back(hi - (hi - lo) * static_cast<double>(k) / static_cast<double>(points - 1));
+  return y;
+}
+
+// ----- outputs -----
+
+std::vector<double> col(const std::vector<LevelResult>& L, double LevelResult::*f,
+                        double scale = 1.0) {
+  std::vector<double> v;
+  for (const LevelResult& r : L) v.push_back(r.*f * scale);
+  return v;
+}
+
+void write_profile_csv(const std::string& path, const std::vector<StressSample>& s) {
+  std::vector<double> d, sv, sh, g, k0, y, tau, nc;
+  for (const StressSample& p : s) {
+    d.push_back(p.depth_m * 1e3);
+    sv.push_back(p.sigma_v_kPa);
+    sh.push_back(p.sigma_h_kPa);
+    g.push_back(p.geostatic_kPa);
+    k0.push_back(p.K0);
+    y.push_back(p.y_m * 1e3);
+    tau.push_back(p.tau_kPa);
+    nc.push_back(static_cast<double>(p.contacts));
+  }
+  write_csv(path,
+            {"depth_mm", "sigma_v_kPa", "sigma_h_kPa", "gamma_N_D_kPa", "K0", "y_mm", "tau_kPa",
+             "contacts"},
+            {d, sv, sh, g, k0, y, tau, nc});
+}
+
+void write_level_csv(const std::string& path, const std::vector<LevelResult>& L) {
+  std::vector<double> steps;
+  for (const LevelResult& r : L) steps.push_back(static_cast<double>(r.steps));
+  write_csv(path,
+            {"g_level", "settlement_mm", "measured_eq2_mm", "surface_mm", "M_kPa", "sigma_mid_kPa",
+             "K0", "steps", "seconds", "M_sigma_kPa", "M_eq2_kPa", "M_secant_kPa",
+             "stress_error_rel", "unit_weight_kN_m3", "solid_fraction", "unbalanced_ratio"},
+            {col(L, &LevelResult::g_level), col(L, &LevelResult::settlement_m, 1e3),
+             col(L, &LevelResult::measured_m, 1e3), col(L, &LevelResult::surface_m, 1e3),
+             col(L, &LevelResult::M_kPa), col(L, &LevelResult::sigma_mid_kPa),
+             col(L, &LevelResult::K0), steps, col(L, &LevelResult::seconds),
+             col(L, &LevelResult::M_sigma_kPa), col(L, &LevelResult::M_eq2_kPa),
+             col(L, &LevelResult::M_secant_kPa), col(L, &LevelResult::stress_error_rel),
+             col(L, &LevelResult::unit_weight_kN_m3), col(L, &LevelResult::solid_fraction),
+             col(L, &LevelResult::ratio)});
+}
+
+plot::Style style(const std::string& label, plot::Marker mk, plot::Dash dash = plot::Dash::Solid,
+                  std::optional<plot::Color> color = {}, bool hollow = false) {
+  plot::Style s;
+  s.label = label;
+  s.marker = mk;
+  s.dash = dash;
+  s.color = color;
+  s.hollow = hollow;
+  return s;
+}
+
+void draw_settlement(const std::string& stem, const ConsolidateResult& r) {
+  plot::Figure fig(480);
+  plot::Axes& ax = fig.axes();
+  ax.title("Surface settlement under self weight (cf. paper Figs. 15-16)")
+      .xlabel("g-level N (g)")
+      .ylabel("settlement since " + g_label(r.levels.front().g_level) + " g (mm)");
+  const double g0 = r.levels.front().g_level, g1 = r.levels.back().g_level;
+  std::vector<double> gf, sf;
+  for (int k = 0; k <= 100; ++k) {
+    const double g = g0 + (g1 - g0) * k / 100.0;
+    gf.push_back(g);
+    sf.push_back(1e3 * analysis::eq2_settlement_relative_m(g, r.gamma_kN_m3, r.height_m,
+                                                            r.eq2_B_kPa, r.eq2_m, g0));
+  }
+  ax.line(gf, sf,
+          style("measured, Eq. 2 (B " + g_label(r.eq2_B_kPa) + " kPa, m " + g_label(r.eq2_m) + ")",
+                plot::Marker::None, plot::Dash::Dashed, plot::Color::gray(0.25)));
+  std::ostringstream lab;
+  lab << "DEM (Kn0 " << r.stiffness.kn0 / 1e7 << "e7 N/m, m " << r.stiffness.exponent << ")";
+  ax.line(col(r.levels, &LevelResult::g_level), col(r.levels, &LevelResult::settlement_m, 1e3),
+          style(lab.str(), plot::Marker::Circle));
+  ax.ylim(0, NAN).legend(plot::Loc::UpperLeft);
+  plot::save(fig, stem);
+}
+
+void draw_modulus(const std::string& stem, const ConsolidateResult& r) {
+  std::vector<double> s, m, me;
+  double lo = 1e300, hi = 0;
+  for (std::size_t k = 1; k < r.levels.size(); ++k) {
+    const LevelResult& L = r.levels[k];
+    s.push_back(L.M_sigma_kPa);
+    m.push_back(L.M_kPa);
+    me.push_back(L.M_eq2_kPa);
+    lo = std::min(lo, L.M_sigma_kPa);
+    hi = std::max(hi, L.M_sigma_kPa);
+  }
+  plot::Figure fig(480);
+  plot::Axes& ax = fig.axes();
+  ax.title("Constrained modulus at mid-depth (cf. paper Fig. 7)")
+      .xlabel("overburden at mid-depth σ′v (kPa)")
+      .ylabel("constrained modulus M (kPa)")
+      .xscale(plot::Scale::Log)
+      .yscale(plot::Scale::Log);
+  if (!(hi > 0)) lo = 1, hi = 10;
+  lo = std::max(lo * 0.5, 1e-3);
+  hi *= 2;
+  std::vector<double> sl, ml, mt;
+  for (int k = 0; k <= 60; ++k) {
+    const double x = lo * std::pow(hi / lo, k / 60.0);
+    sl.push_back(x);
+    ml.push_back(analysis::eq2_modulus_kPa(x, r.eq2_B_kPa, r.eq2_m));
+    mt.push_back(ml.back() / (1.0 - r.eq2_m));
+  }
+  ax.line(sl, ml, style("Eq. 2: M = B σ^m", plot::Marker::None, plot::Dash::Solid,
+                        plot::Color::gray(0.25)));
+  ax.line(sl, mt, style("Eq. 2 incremental: B σ^m / (1 − m)", plot::Marker::None,
+                        plot::Dash::Dotted, plot::Color::gray(0.25)));
+  ax.scatter(s, me, style("Eq. 2 curve, between g-levels", plot::Marker::Square,
+                          plot::Dash::Solid, plot::Color::gray(0.45), true));
+  ax.scatter(s, m, style("DEM, between g-levels", plot::Marker::Circle));
+  ax.legend(plot::Loc::LowerRight);
+  plot::save(fig, stem);
+}
+
+void draw_profiles(const std::string& stem, const ConsolidateResult& r,
+                   const std::vector<std::size_t>& which, double K0_eq8) {
+  plot::Figure fig(640, 0, 1, 2);
+  plot::Axes& a = fig.axes(0, 0);
+  plot::Axes& b = fig.axes(0, 1);
+  a.title("Vertical stress in the central column").xlabel("σv (kPa)").ylabel("depth (mm)");
+  b.title("K0 = σh / σv").xlabel("K0").ylabel("depth (mm)");
+  double dmax = 0;
+  for (std::size_t q = 0; q < which.size(); ++q) {
+    const std::size_t k = which[q];
+    const plot::Color c = plot::cycle_color(q);
+    std::vector<double> d, sv, g, k0;
+    for (const StressSample& p : r.profiles[k]) {
+      d.push_back(p.depth_m * 1e3);
+      sv.push_back(p.sigma_v_kPa);
+      g.push_back(p.geostatic_kPa);
+      k0.push_back(p.K0);
+      dmax = std::max(dmax, p.depth_m * 1e3);
+    }
+    const std::string lab = g_label(r.levels[k].g_level) + " g";
+    a.line(sv, d, style(lab + " DEM", plot::Marker::Circle, plot::Dash::Solid, c));
+    a.line(g, d, style(lab + " γ N D", plot::Marker::None, plot::Dash::Dashed, c));
+    b.line(k0, d, style(lab, plot::Marker::Circle, plot::Dash::Solid, c));
+  }
+  b.vline(K0_eq8, style("Eq. 8: 0.95 − sin φ′", plot::Marker::None, plot::Dash::Dashed));
+  const double top = std::ceil((dmax + 1.0) / 5.0) * 5.0;
+  a.ylim(top, 0).legend(plot::Loc::UpperRight);
+  b.ylim(top, 0).xlim(0, NAN).legend(plot::Loc::LowerLeft);
+  plot::save(fig, stem);
+}
+
+Json numbers(const std::vector<double>& v) { return Json::array(std::span<const double>(v)); }
+
+void write_summary(const std::string& path, const ExperimentConfig& c, const ConsolidateResult& r,
+                   const std::string& specimen_in, double K0_eq8) {
+  const auto& L = r.levels;
+  Json j = Json::object();
+  j.set("stage", "consolidate");
+  j.set("specimen_in", specimen_in);
+  j.set("disks", r.disks);
+  j.set("column_width_mm", r.column_width_m * 1e3);
+  j.set("column_x_mm", r.column_x_m * 1e3);
+  Json st = Json::object();
+  st.set("kn0_N_m", r.stiffness.kn0);
+  st.set("m", r.stiffness.exponent);
+  st.set("kn_over_ks", r.stiffness.kn_over_ks);
+  st.set("stress_dependent", r.stiffness.stress_dependent);
+  j.set("stiffness", st);
+  j.set("g_levels", numbers(col(L, &LevelResult::g_level)));
+  j.set("reference_g_level", L.front().g_level);
+  j.set("unit_weight_1g_kN_m3", r.gamma_kN_m3);
+  j.set("bed_height_mm", r.height_m * 1e3);
+  Json e = Json::object();
+  e.set("B_kPa", r.eq2_B_kPa);
+  e.set("m", r.eq2_m);
+  e.set("gamma_kN_m3", r.gamma_kN_m3);
+  e.set("H_mm", r.height_m * 1e3);
+  j.set("eq2", e);
+  j.set("settlement_mm", numbers(col(L, &LevelResult::settlement_m, 1e3)));
+  j.set("measured_eq2_settlement_mm", numbers(col(L, &LevelResult::measured_m, 1e3)));
+  j.set("settlement_last_mm", L.back().settlement_m * 1e3);
+  j.set("measured_eq2_last_mm", L.back().measured_m * 1e3);
+  j.set("settlement_rms_error_mm", r.error.rms_mm);
+  j.set("settlement_relative_error", r.error.relative);
+  j.set("settlement_max_error_mm", r.error.max_abs_m * 1e3);
+  j.set("surface_mm", numbers(col(L, &LevelResult::surface_m, 1e3)));
+  j.set("sigma_mid_kPa", numbers(col(L, &LevelResult::sigma_mid_kPa)));
+  j.set("M_kPa", numbers(col(L, &LevelResult::M_kPa)));
+  j.set("M_sigma_kPa", numbers(col(L, &LevelResult::M_sigma_kPa)));
+  j.set("M_eq2_kPa", numbers(col(L, &LevelResult::M_eq2_kPa)));
+  j.set("M_secant_kPa", numbers(col(L, &LevelResult::M_secant_kPa)));
+  j.set("modulus_fit_B_kPa", r.modulus_fit.B_kPa);
+  j.set("modulus_fit_m", r.modulus_fit.m);
+  j.set("eq2_modulus_fit_B_kPa", r.eq2_modulus_fit.B_kPa);
+  j.set("eq2_modulus_fit_m", r.eq2_modulus_fit.m);
+  j.set("K0", numbers(col(L, &LevelResult::K0)));
+  j.set("K0_last", L.back().K0);
+  j.set("K0_eq8", K0_eq8);
+  j.set("stress_profile_min_depth_mm", kStressProfileMinDepth_m * 1e3);
+  j.set("stress_profile_rms_error_rel", numbers(col(L, &LevelResult::stress_error_rel)));
+  j.set("stress_profile_rms_error_kPa", numbers(col(L, &LevelResult::stress_error_kPa)));
+  j.set("stress_profile_rms_error_rel_last", L.back().stress_error_rel);
+  j.set("measure_radius_mm", c.consolidation.measure_radius_m * 1e3);
+  j.set("unit_weight_kN_m3", numbers(col(L, &LevelResult::unit_weight_kN_m3)));
+  j.set("solid_fraction", numbers(col(L, &LevelResult::solid_fraction)));
+  j.set("unbalanced_ratio", numbers(col(L, &LevelResult::ratio)));
+  std::vector<long> steps;
+  for (const LevelResult& x : L) steps.push_back(x.steps);
+  j.set("steps", Json::array(std::span<const long>(steps)));
+  j.set("seconds", numbers(col(L, &LevelResult::seconds)));
+  j.set("specimens", Json::array(r.specimens));
+  j.set("total_steps", r.steps);
+  j.set("wall_time_s", r.seconds);
+  j.set("threads", c.threads);
+  write_json(path, j);
+}
+
+}  // namespace
+
+ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
+                                  const ConsolidateOptions& o) {
+  const double t0 = now_s();
+  std::filesystem::create_directories(ctx.dir);
+  const ConsolidationConfig& cc = c.consolidation;
+  if (cc.g_levels.empty()) throw InputError("consolidation.g_levels is empty");
+  const std::string spath =
+      o.specimen_path.empty() ? c.output.dir + "/generate/specimen.scarp" : o.specimen_path;
+  SpecimenInfo info;
+  World bed = load_specimen(spath, &info);
+
+  ConsolidateResult r;
+  r.stiffness = o.stiffness ? *o.stiffness : depth_stiffness_from(c.contact);
+  const DepthStiffness& law = r.stiffness;
+  r.eq2_B_kPa = c.calibration.B_kPa;
+  r.eq2_m = c.calibration.m;
+  {
+    const BedMeasure m0 =
+        measure_bed(bed, central_window(info.box_left_m, info.box_right_m, cc.central_fraction));
+    r.gamma_kN_m3 = o.eq2_gamma_kN_m3 > 0 ? o.eq2_gamma_kN_m3 : m0.unit_weight_kN_m3;
+    r.height_m = o.eq2_height_m > 0 ? o.eq2_height_m : m0.surface_m;
+  }
+  double left = info.box_left_m, right = info.box_right_m;
+  r.column_x_m = 0.5 * (left + right);
+  r.column_width_m = o.column_width_m;
+  if (o.column_width_m > 0) {
+    left = r.column_x_m - 0.5 * o.column_width_m;
+    right = r.column_x_m + 0.5 * o.column_width_m;
+  }
+  const BedWindow win = central_window(left, right, cc.central_fraction);
+  const double top = 3.0 * info.height_m + 0.05;
+  const std::string where = ctx.dir + "/" + o.stage;
+
+  Checkpointer ckpt(ctx, "consolidate", "consolidate");
+  LevelState p;
+  World w;
+  if (auto payload = ckpt.load()) {
+    p = decode(*payload, w, where);
+    if (p.records.size() != p.next_level || p.next_level > cc.g_levels.size())
+      throw RunError(where + ": consolidate checkpoint does not match consolidation.g_levels");
+    for (std::size_t k = 0; k < p.records.size(); ++k)
+      if (p.records[k].g_level != cc.g_levels[k])
+        throw RunError(where + ": consolidate checkpoint was made with other g-levels; delete " +
+                       ctx.dir + " to start over");
+    ctx.event(o.stage, "resumed at step " + std::to_string(w.step_count()) + ", level " +
+                           std::to_string(p.next_level + 1) + " of " +
+                           std::to_string(cc.g_levels.size()));
+  } else {
+    w = std::move(bed);
+    if (o.column_width_m > 0) {
+      const long cut = cut_column(w, r.column_x_m, o.column_width_m, top, c.contact.wall_kn_N_m,
+                                  c.contact.wall_ks_N_m, c.contact.wall_friction);
+      ctx.event(o.stage, "column " + g_label(o.column_width_m * 1e3) + " mm wide: removed " +
+                             std::to_string(cut) + " disks, " + std::to_string(w.size()) + " left");
+    }
+  }
+  w.set_threads(c.threads);
+  r.disks = static_cast<long>(w.size());
+
+  SettleOptions so;
+  so.ratio_target = c.specimen.settle_ratio;
+  so.max_steps = c.specimen.settle_max_steps;
+  so.stiffness = &law;
+  so.guards.x_min = left;
+  so.guards.x_max = right;
+  so.guards.y_min = 0.0;
+  so.guards.y_max = top;
+  so.guards.margin_m = 0.01;
+
+  double level_t0 = now_s() - p.level_seconds;
+  auto save_now = [&](bool force) {
+    ckpt.maybe([&] {
+      p.level_seconds = now_s() - level_t0;
+      return encode(p, w);
+    }, w.step_count(), force);
+  };
+  auto save = [&](long) { save_now(false); };
+  const std::set<double> particle_levels(c.fault.g_levels.begin(), c.fault.g_levels.end());
+  const double H = r.height_m, G = r.gamma_kN_m3;
+  const double K0_eq8 = analysis::k0_from_friction_angle(c.calibration.phi_deg);
+
+  for (std::size_t k = p.next_level; k < cc.g_levels.size(); ++k) {
+    const double g = cc.g_levels[k];
+    const std::string lab = g_label(g);
+    if (!p.started) {
+      w.set_g_level(g);
+      apply_depth_stiffness(w, law);
+      p.started = true;
+      p.level_start_step = w.step_count();
+      level_t0 = now_s();
+    }
+    so.stage = o.stage + " " + lab + " g";
+    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+    const SettleResult sr = settle(w, so, ctx, save);
+    if (ctx.progress) ctx.progress->end();
+
+    const BedMeasure bm = measure_bed(w, win);
+    LevelResult L;
+    L.g_level = g;
+    L.surface_m = bm.surface_m;
+    L.settlement_m = p.records.empty() ? 0.0 : p.records.front().surface_m - bm.surface_m;
+    L.measured_m = analysis::eq2_settlement_relative_m(g, G, H, r.eq2_B_kPa, r.eq2_m,
+                                                       cc.g_levels.front());
+    L.sigma_mid_kPa = analysis::overburden_kPa(G, g, 0.5 * H);
+    L.M_kPa = L.M_sigma_kPa = L.M_eq2_kPa = L.M_secant_kPa = kNaN;
+    if (!p.records.empty()) {
+      const LevelResult& prev = p.records.back();
+      const LevelResult& first = p.records.front();
+      const double ds = L.sigma_mid_kPa - prev.sigma_mid_kPa;
+      L.M_sigma_kPa = 0.5 * (L.sigma_mid_kPa + prev.sigma_mid_kPa);
+      L.M_kPa = ds / ((L.settlement_m - prev.settlement_m) / H);
+      L.M_eq2_kPa = ds / ((L.measured_m - prev.measured_m) / H);
+      L.M_secant_kPa = (L.sigma_mid_kPa - first.sigma_mid_kPa) / (L.settlement_m / H);
+    }
+    L.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
+    L.solid_fraction = bm.solid_fraction;
+    L.ratio = sr.ratio;
+    L.steps = w.step_count() - p.level_start_step;
+    L.seconds = now_s() - level_t0;
+
+    const std::vector<ContactRecord> contacts = w.contacts();
+    const std::vector<double> ys =
+        profile_elevations(bm.surface_m, cc.measure_radius_m, cc.profile_points);
+    std::vector<StressSample> prof = analysis::vertical_stress_profile(
+        contacts, w.x(), w.y(), w.radius(), r.column_x_m, ys, cc.measure_radius_m, bm.surface_m,
+        bm.unit_weight_kN_m3, g, analysis::StressMethod::PfcCircle);
+    const ProfileStats ps = profile_stats(prof);
+    L.K0 = ps.K0;
+    L.stress_error_rel = ps.err_rel;
+    L.stress_error_kPa = ps.err_kPa;
+
+    write_profile_csv(ctx.dir + "/stress_profile_" + lab + "g.csv", prof);
+    if (o.save_specimens) {
+      SpecimenInfo si = info;
+      si.stage = "consolidate-" + lab + "g";
+      si.fingerprint = fingerprint(c);
+      si.g_level = g;
+      si.surface_m = bm.surface_m;
+      save_specimen(ctx.dir + "/specimen_" + lab + "g.scarp", w, si);
+    }
+    const bool last = k + 1 == cc.g_levels.size();
+    if (o.particles && c.output.vtk && (last || particle_levels.count(g)))
+      write_particles(ctx.dir + "/particles_" + lab + "g", w);
+    {
+      std::ostringstream m;
+      m.precision(4);
+      m << lab << " g: settlement " << L.settlement_m * 1e3 << " mm (Eq. 2 "
+        << L.measured_m * 1e3 << " mm), K0 " << L.K0 << ", " << L.steps << " steps";
+      ctx.event(o.stage, m.str());
+    }
+    p.records.push_back(L);
+    p.profiles.push_back(std::move(prof));
+    p.next_level = k + 1;
+    p.started = false;
+    p.level_seconds = 0;
+    save_now(true);
+  }
+
+  r.levels = p.records;
+  r.profiles = p.profiles;
+  for (const LevelResult& L : r.levels) {
+    r.steps += L.steps;
+    if (o.save_specimens) r.specimens.push_back("specimen_" + g_label(L.g_level) + "g.scarp");
+  }
+  r.final_state_hash = w.state_hash();
+  {
+    std::vector<double> num, meas, s, m, me;
+    for (std::size_t k = 1; k < r.levels.size(); ++k) {
+      num.push_back(r.levels[k].settlement_m);
+      meas.push_back(r.levels[k].measured_m);
+      s.push_back(r.levels[k].M_sigma_kPa);
+      m.push_back(r.levels[k].M_kPa);
+      me.push_back(r.levels[k].M_eq2_kPa);
+    }
+    r.error = analysis::settlement_error(num, meas);
+    r.modulus_fit = analysis::fit_modulus_power_law(s, m);
+    r.eq2_modulus_fit = analysis::fit_modulus_power_law(s, me);
+  }
+
+  write_level_csv(ctx.dir + "/consolidation.csv", r.levels);
+  if (o.figures && c.output.figures) {
+    draw_settlement(ctx.dir + "/settlement", r);
+    if (r.levels.size() > 1) draw_modulus(ctx.dir + "/modulus", r);
+    std::vector<std::size_t> which;
+    for (std::size_t k = 0; k < r.levels.size(); ++k)
+      if (k == 0 || k + 1 == r.levels.size() || particle_levels.count(r.levels[k].g_level))
+        which.push_back(k);
+    draw_profiles(ctx.dir + "/stress_profile", r, which, K0_eq8);
+  }
+  if (o.particles && c.output.vtk)
+    draw_bed(ctx.dir + "/bed_" + g_label(r.levels.back().g_level) + "g", w,
+             "Bed at " + g_label(r.levels.back().g_level) + " g (" + std::to_string(w.size()) +
+                 " disks), marker layers");
+  r.seconds = now_s() - t0;
+  write_summary(ctx.dir + "/summary.json", c, r, spath, K0_eq8);
+  ckpt.remove();
+  ctx.event(o.stage, "done");
+  return r;
+}
+
+}  // namespace scarp

@@ -1,0 +1,124 @@
+// Self-weight consolidation (MODEL.md section 7, the paper's Sec. 3.3): the 1 g bed is taken
+// through the g-levels of [consolidation] g_levels (1, 10, ..., 80 g); at each level gravity is
+// set to N g, the Eq. 13 stiffness is refreshed for the new g-level (and kept up to date at
+// every ratio check) and the bed is settled to specimen.settle_ratio.  Per level it records:
+//
+//   * the surface settlement relative to the first level (mean surface over the central
+//     consolidation.central_fraction of the bed, bed_measure.h), and the measured curve of
+//     Eq. 2 relative to the same level (analysis/consolidation.h; B, m from [calibration]);
+//   * the vertical stress profile from the contacts: consolidation.profile_points PFC
+//     measurement circles of radius consolidation.measure_radius_m in the central column, from
+//     one radius above the base to one radius below the surface, against gamma N D (gamma the
+//     unit weight measured at that level, D the depth below the mean surface); K0 = sigma_h /
+//     sigma_v at those depths;
+//   * the constrained modulus at mid-depth (Eq. 1) from the settlement increment since the
+//     previous level: M = (sigma_k - sigma_{k-1}) / (eps_k - eps_{k-1}), eps = settlement / H,
+//     sigma = gamma N H/2, reported at the mean stress of the two levels; the same measure of
+//     the Eq. 2 curve beside it (an incremental modulus of Eq. 2 is B sigma^m / (1 - m), not
+//     B sigma^m, so the two are compared like for like), and the secant modulus since level 1;
+//   * steps and wall time.
+//
+// The stage writes into its folder (docs/outputs.md):
+//   specimen_<N>g.scarp       the bed in equilibrium at each level (the fault stage starts there)
+//   consolidation.csv         one row per level
+//   stress_profile_<N>g.csv   one row per measurement circle
+//   summary.json              headline numbers
+//   settlement.png/.svg       settlement vs g-level with Eq. 2 (as the paper's Figs. 15-16)
+//   modulus.png/.svg          modulus vs stress on log axes with Eq. 2 (Fig. 7)
+//   stress_profile.png/.svg   sigma_v and K0 vs depth, with gamma N D
+//   particles_<N>g.csv/.vtp   the particles at the last level and at the fault g-levels
+//   bed_<N>g.png/.svg         the bed at the last level
+//
+// Resumable: a checkpoint (payload: the level index, whether the level has started, the
+// finished levels' records, World state) is written at ratio checks and after each level, so a
+// killed run resumes at the level it was on and ends bit-identical to an uninterrupted one.
+//
+// Narrow column [calibration.column_width_m]: with ConsolidateOptions::column_width_m > 0 the
+// disks that reach outside a column of that width about the middle of the bed are deleted and
+// two vertical walls (friction contact.wall_friction) put at its edges before the first level.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/consolidation.h"
+#include "analysis/stress.h"
+#include "config/experiment.h"
+#include "engine/stiffness.h"
+#include "experiment/stage.h"
+
+namespace scarp {
+
+class World;
+
+// Stress-profile samples shallower than this are left out of the headline K0 and stress error
+// (the loose top layer and a circle that reaches above the surface): "below 20 mm depth".
+inline constexpr double kStressProfileMinDepth_m = 0.020;
+
+struct ConsolidateOptions {
+  std::string specimen_path;  // the 1 g bed; empty = <output.dir>/generate/specimen.scarp
+  std::optional<DepthStiffness> stiffness;  // default: depth_stiffness_from(contact)
+  double column_width_m = 0.0;  // > 0: consolidate a column this wide cut from the middle
+  // The Eq. 2 curve's unit weight and bed height; <= 0: measured on the loaded 1 g bed.
+  double eq2_gamma_kN_m3 = 0.0;
+  double eq2_height_m = 0.0;
+  bool save_specimens = true;  // specimen_<N>g.scarp at every level
+  bool figures = true;         // (and output.figures)
+  bool particles = true;       // particle files and the bed picture (and output.vtk)
+  std::string stage = "consolidate";  // name in messages and the progress line
+};
+
+// One g-level.  NaN where a quantity is undefined (the moduli at the first level).
+struct LevelResult {
+  double g_level = 1.0;
+  double surface_m = 0;         // mean surface elevation over the central window
+  double settlement_m = 0;      // relative to the first level, positive downward
+  double measured_m = 0;        // Eq. 2, relative to the first level
+  double sigma_mid_kPa = 0;     // gamma N H/2, the overburden at mid-depth
+  double M_kPa = 0;             // incremental constrained modulus since the previous level
+  double M_sigma_kPa = 0;       // the stress M_kPa belongs to (mean of the two levels)
+  double M_eq2_kPa = 0;         // the same measure of the Eq. 2 curve
+  double M_secant_kPa = 0;      // (sigma - sigma_1) / eps since the first level
+  double K0 = 0;                // mean sigma_h / sigma_v below kStressProfileMinDepth_m
+  double stress_error_rel = 0;  // RMS of sigma_v / (gamma N D) - 1 below that depth
+  double stress_error_kPa = 0;  // RMS of sigma_v - gamma N D below that depth
+  double unit_weight_kN_m3 = 0; // measured at this level (rho g0 solid fraction)
+  double solid_fraction = 0;
+  double ratio = 0;             // unbalanced-force ratio at the end
+  long steps = 0;               // steps this level took
+  double seconds = 0;           // wall time of this level
+};
+
+struct ConsolidateResult {
+  std::vector<LevelResult> levels;
+  std::vector<std::vector<analysis::StressSample>> profiles;  // per level
+  long disks = 0;
+  double gamma_kN_m3 = 0;   // the loaded 1 g bed's unit weight (Eq. 2 curve, unless given)
+  double height_m = 0;      // the loaded bed's mean surface (Eq. 2's H, unless given)
+  double eq2_B_kPa = 0, eq2_m = 0;
+  analysis::CurveError error;  // settlements vs Eq. 2, levels after the first
+  analysis::PowerLawFit modulus_fit;      // M = B sigma^m through the incremental moduli
+  analysis::PowerLawFit eq2_modulus_fit;  // the same through Eq. 2's incremental moduli
+  double column_width_m = 0;
+  double column_x_m = 0;    // the column's (and the stress profile's) centre
+  DepthStiffness stiffness;
+  std::vector<std::string> specimens;  // file names in the stage folder
+  std::uint64_t final_state_hash = 0;  // World::state_hash() at the last level
+  long steps = 0;
+  double seconds = 0;       // wall time of this run (a resumed run counts its own part)
+};
+
+ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
+                                  const ConsolidateOptions& o = {});
+
+// "1", "40", "12.5": a g-level in file names (%.6g, as the fault stage reads them).
+std::string g_label(double g_level);
+
+// Deletes the disks that reach outside [x_mid - width/2, x_mid + width/2] and adds two
+// vertical walls there (labels 6 and 7, from the base to top_m).  Returns the disks removed.
+long cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
+                double wall_ks_N_m, double wall_mu);
+
+}  // namespace scarp

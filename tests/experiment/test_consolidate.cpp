@@ -1,0 +1,190 @@
+// The consolidation stage on a small generated bed (~300 disks): settlement grows with the
+// g-level, the stress profile follows gamma N D, outputs are written, a killed run resumes to
+// the bit-identical end state, and the narrow-column option cuts and walls the bed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "consolidate_bed.h"
+#include "engine/world.h"
+#include "experiment/consolidate.h"
+#include "experiment/specimen.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+
+using namespace scarp;
+using namespace scarp::consol_test;
+
+namespace {
+
+struct Killed {};
+
+StageContext context(const std::string& dir, double every_s = 1e9) {
+  StageContext ctx;
+  ctx.dir = dir;
+  ctx.checkpoint_every_s = every_s;
+  return ctx;
+}
+
+ConsolidateOptions options(const std::string& bed) {
+  ConsolidateOptions o;
+  o.specimen_path = bed;
+  return o;
+}
+
+}  // namespace
+
+TEST(ConsolidateLabel, GLevelsInFileNames) {
+  EXPECT_EQ(g_label(1), "1");
+  EXPECT_EQ(g_label(80), "80");
+  EXPECT_EQ(g_label(12.5), "12.5");
+}
+
+TEST(Consolidate, SettlementGrowsStressFollowsOverburden) {
+  const std::string bed = small_bed();
+  TempDir t("consolidate_growth");
+  ExperimentConfig c = small_config(t.str());
+  c.output.figures = true;  // the figures are part of the stage's contract
+  const ConsolidateResult r = run_consolidate(c, context(t.str() + "/consolidate"), options(bed));
+  ASSERT_EQ(r.levels.size(), 3u);
+  EXPECT_GT(r.disks, 200);
+  EXPECT_NEAR(r.gamma_kN_m3, 13.8, 1.5);  // the generated small bed is loose (phi ~ 0.76)
+  EXPECT_NEAR(r.height_m, 0.040, 0.003);
+  EXPECT_EQ(r.levels[0].settlement_m, 0.0);
+  EXPECT_GT(r.levels[1].settlement_m, 0.0);
+  EXPECT_GT(r.levels[2].settlement_m, r.levels[1].settlement_m);
+  // the measured (Eq. 2) curve grows too, and the moduli are defined after the first level
+  EXPECT_GT(r.levels[2].measured_m, r.levels[1].measured_m);
+  EXPECT_TRUE(std::isnan(r.levels[0].M_kPa));
+  for (std::size_t k = 1; k < 3; ++k) {
+    EXPECT_GT(r.levels[k].M_kPa, 0.0);
+    EXPECT_GT(r.levels[k].M_eq2_kPa, 0.0);
+    EXPECT_LT(r.levels[k].ratio, c.specimen.settle_ratio);
+  }
+  // stress from the contacts vs gamma N D below 20 mm depth
+  for (std::size_t k = 0; k < 3; ++k) {
+    const LevelResult& L = r.levels[k];
+    EXPECT_LT(L.stress_error_rel, 0.25) << "at " << L.g_level << " g";
+    EXPECT_GT(L.K0, 0.2);
+    EXPECT_LT(L.K0, 1.5);
+    ASSERT_EQ(r.profiles[k].size(), 7u);
+    for (const auto& s : r.profiles[k])
+      if (s.depth_m > 0.02) {
+        EXPECT_NEAR(s.sigma_v_kPa / s.geostatic_kPa, 1.0, 0.35)
+            << "depth " << s.depth_m << " at " << L.g_level << " g";
+      }
+  }
+  const std::string d = t.str() + "/consolidate/";
+  for (const char* f :
+       {"consolidation.csv", "summary.json", "stress_profile_1g.csv", "stress_profile_20g.csv",
+        "stress_profile_40g.csv", "settlement.png", "settlement.svg", "modulus.png",
+        "modulus.svg", "stress_profile.png", "stress_profile.svg", "specimen_1g.scarp",
+        "specimen_20g.scarp", "specimen_40g.scarp"})
+    EXPECT_TRUE(fs::exists(d + f)) << f;
+  EXPECT_FALSE(fs::exists(d + "consolidate.ckpt"));  // removed when the stage finished
+  SpecimenInfo info;
+  const World w40 = load_specimen(d + "specimen_40g.scarp", &info);
+  EXPECT_EQ(info.g_level, 40.0);
+  EXPECT_EQ(info.stage, "consolidate-40g");
+  EXPECT_EQ(w40.settings().g_level, 40.0);
+  EXPECT_EQ(w40.state_hash(), r.final_state_hash);
+  const CsvTable t40 = read_csv(d + "stress_profile_40g.csv",
+                                {"depth_mm", "sigma_v_kPa", "sigma_h_kPa", "gamma_N_D_kPa", "K0"});
+  EXPECT_EQ(t40.rows.size(), 7u);
+  const std::string csv = read_file(d + "consolidation.csv");
+  EXPECT_EQ(csv.rfind("g_level,settlement_mm,measured_eq2_mm,surface_mm,M_kPa,sigma_mid_kPa,K0,"
+                      "steps,seconds",
+                      0),
+            0u);
+  const std::string js = read_file(d + "summary.json");
+  for (const char* k : {"\"settlement_mm\"", "\"K0\"", "\"stress_profile_rms_error_rel\"",
+                        "\"measured_eq2_settlement_mm\"", "\"M_kPa\"", "\"specimens\""})
+    EXPECT_NE(js.find(k), std::string::npos) << k;
+}
+
+TEST(Consolidate, KilledRunResumesBitIdentical) {
+  const std::string bed = small_bed();
+  TempDir t("consolidate_resume");
+  const ExperimentConfig c = small_config(t.str());
+  // Run a: uninterrupted, counting the checkpoints it would write at every ratio check.
+  StageContext actx = context(t.str() + "/a", 0.0);
+  int total = 0;
+  actx.after_checkpoint = [&](long) { ++total; };
+  const ConsolidateResult a = run_consolidate(c, actx, options(bed));
+  ASSERT_GE(total, 4);
+
+  // Run b is killed twice (a third of the way in, then a third further: in the middle of a
+  // level or at a level's end), each time rerun from its checkpoint.
+  const std::string bdir = t.str() + "/b";
+  int kills = 0;
+  const int third = total / 3;
+  for (int kill_after : {third, third}) {
+    StageContext ctx = context(bdir, 0.0);
+    int n = 0;
+    ctx.after_checkpoint = [&](long) {
+      if (++n == kill_after) throw Killed{};
+    };
+    try {
+      run_consolidate(c, ctx, options(bed));
+    } catch (const Killed&) {
+      ++kills;
+    }
+    ASSERT_TRUE(fs::exists(bdir + "/consolidate.ckpt"));
+  }
+  ASSERT_EQ(kills, 2);
+  const ConsolidateResult b = run_consolidate(c, context(bdir, 0.0), options(bed));
+  EXPECT_EQ(b.final_state_hash, a.final_state_hash);
+  ASSERT_EQ(b.levels.size(), a.levels.size());
+  for (std::size_t k = 0; k < a.levels.size(); ++k) {
+    EXPECT_EQ(b.levels[k].settlement_m, a.levels[k].settlement_m);
+    EXPECT_EQ(b.levels[k].steps, a.levels[k].steps);
+    EXPECT_EQ(b.levels[k].K0, a.levels[k].K0);
+  }
+  EXPECT_EQ(read_file(bdir + "/specimen_40g.scarp"), read_file(t.str() + "/a/specimen_40g.scarp"));
+  EXPECT_EQ(read_file(bdir + "/specimen_20g.scarp"), read_file(t.str() + "/a/specimen_20g.scarp"));
+}
+
+TEST(Consolidate, ColumnIsCutAndWalled) {
+  const std::string bed = small_bed();
+  World w = load_specimen(bed);
+  const std::size_t n0 = w.size(), walls0 = w.walls().size();
+  const long cut = cut_column(w, 0.0, 0.03, 0.1, 6e12, 6e12, 0.0);
+  EXPECT_GT(cut, 0);
+  EXPECT_EQ(w.size() + static_cast<std::size_t>(cut), n0);
+  ASSERT_EQ(w.walls().size(), walls0 + 2);
+  EXPECT_EQ(w.walls()[walls0].label, 6);
+  EXPECT_EQ(w.walls()[walls0 + 1].label, 7);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    EXPECT_GE(w.x()[i] - w.radius()[i], -0.015);
+    EXPECT_LE(w.x()[i] + w.radius()[i], 0.015);
+  }
+
+  TempDir t("consolidate_column");
+  ExperimentConfig c = small_config(t.str());
+  c.consolidation.g_levels = {1, 40};
+  c.consolidation.measure_radius_m = 0.005;
+  ConsolidateOptions o = options(bed);
+  o.column_width_m = 0.03;
+  const ConsolidateResult r = run_consolidate(c, context(t.str() + "/col"), o);
+  EXPECT_EQ(r.disks, static_cast<long>(w.size()));
+  EXPECT_EQ(r.column_width_m, 0.03);
+  EXPECT_GT(r.levels[1].settlement_m, 0.0);
+  // (a column ten disks wide carries its weight in a few chains: the central circle's stress
+  // is not checked against gamma N D here)
+  EXPECT_TRUE(std::isfinite(r.levels[1].stress_error_rel));
+}
+
+TEST(Consolidate, MissingSpecimenIsAnInputError) {
+  TempDir t("consolidate_missing");
+  const ExperimentConfig c = small_config(t.str());
+  ConsolidateOptions o;
+  o.specimen_path = t.str() + "/nope.scarp";
+  try {
+    run_consolidate(c, context(t.str() + "/x"), o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.scarp"), std::string::npos);
+  }
+}
