@@ -11,5 +11,8 @@ void register_bench(CLI::App& app);
 void register_generate(CLI::App& app);
 void register_consolidate(CLI::App& app);
 void register_calibrate(CLI::App& app);
+void register_fault(CLI::App& app);
+void register_analyze(CLI::App& app);
+void register_run(CLI::App& app);
 
 }  // namespace scarp::cli

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   scarp::cli::register_generate(app);
   scarp::cli::register_consolidate(app);
   scarp::cli::register_calibrate(app);
+  scarp::cli::register_fault(app);
+  scarp::cli::register_analyze(app);
+  scarp::cli::register_run(app);
   // An unknown command word: name it (CLI11 would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

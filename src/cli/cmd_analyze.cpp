@@ -1,0 +1,82 @@
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "cli/commands.h"
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+#include "experiment/analyze.h"
+#include "experiment/fault.h"
+#include "experiment/study.h"
+
+namespace scarp::cli {
+
+namespace {
+
+void print_run(const RunAnalysis& a) {
+  const auto& m = a.final_metrics;
+  std::printf("%s: %s g, throw %.2f mm: deformation begins at x = %.1f mm, scarp at %.1f mm, "
+              "max slope %.1f deg; band width %.1f mm (%.2f m prototype) over %zu layers, "
+              "near-surface dip %.1f deg; rupture at the surface at throw %.2f mm\n",
+              a.dir.c_str(), g_label(a.g_level).c_str(), a.final_throw_m * 1e3,
+              m.zone_start_x_m * 1e3, m.scarp_x_m * 1e3, m.max_slope_deg,
+              a.zone.mean_band_width_m * 1e3, a.zone.mean_band_width_m * a.g_level,
+              a.zone.levels.size(), a.zone.near_surface_dip_deg, a.outcrop.throw_m * 1e3);
+}
+
+}  // namespace
+
+void register_analyze(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto no_figures = std::make_shared<bool>(false);
+  auto* c = app.add_subcommand(
+      "analyze",
+      "Analyse saved fault runs: surface metrics, distortion zone, outcrop throw, figures");
+  c->add_option("path", *path,
+                "a fault run folder (<out>/fault-<N>g), a results folder, or an experiment file")
+      ->required();
+  c->add_option("--out", *out, "results folder (overrides output.dir of an experiment file)");
+  c->add_flag("--no-figures", *no_figures, "summary.json only");
+  c->callback([path, out, no_figures] {
+    namespace fs = std::filesystem;
+    const std::string p = *path;
+    if (fs::is_directory(p) && fs::exists(p + "/profiles.csv")) {  // one run
+      ExperimentConfig cfg = config_for_run(p);
+      if (*no_figures) cfg.output.figures = false;
+      const RunAnalysis a = analyze_fault_run(cfg, p, cfg.output.figures);
+      print_run(a);
+      std::printf("summary: %s/analysis/summary.json\n", p.c_str());
+      return;
+    }
+    ExperimentConfig cfg;
+    if (fs::is_directory(p)) {
+      if (!fs::exists(p + "/experiment.toml"))
+        throw InputError(p + ": neither a fault run (no profiles.csv) nor a results folder (no "
+                             "experiment.toml)");
+      cfg = load_experiment(p + "/experiment.toml");
+      cfg.output.dir = p;
+    } else {
+      cfg = load_experiment(p);
+    }
+    if (!out->empty()) cfg.output.dir = *out;
+    if (*no_figures) cfg.output.figures = false;
+    StageContext ctx;
+    ctx.dir = cfg.output.dir + "/analyze";
+    const StudyAnalysis s = analyze_study(cfg, ctx);
+    if (s.runs.empty())
+      throw InputError(cfg.output.dir + ": no finished fault run (fault-<N>g) to analyse");
+    for (const RunAnalysis& a : s.runs) print_run(a);
+    StudyResult r;
+    r.analysis = s;
+    const std::string gdir = cfg.output.dir + "/generate";
+    if (generate_finished(gdir)) r.generate = read_generate_result(cfg, gdir);
+    for (const RunAnalysis& a : s.runs) r.faults.push_back(read_fault_result(a.dir));
+    std::printf("summary: %s/analyze/summary.json\nreport: %s\n", cfg.output.dir.c_str(),
+                write_study_report(cfg, r).c_str());
+  });
+}
+
+}  // namespace scarp::cli

@@ -1,0 +1,40 @@
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/session.h"
+#include "experiment/fault.h"
+
+namespace scarp::cli {
+
+void register_fault(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto g = std::make_shared<double>(0.0);
+  auto specimen = std::make_shared<std::string>();
+  auto* c = app.add_subcommand(
+      "fault", "Move the hanging-wall block along the fault to the throw, scanning the surface");
+  add_common_options(c, *o);
+  c->add_option("--g", *g, "g-level (default: the last of fault.g_levels)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--specimen", *specimen,
+                "bed to fault (default: <out>/consolidate/specimen_<N>g.scarp, else "
+                "<out>/generate/specimen.scarp brought to N g)");
+  c->callback([o, g, specimen] {
+    Session s(*o, "fault");
+    FaultOptions fo;
+    fo.g_level = *g > 0 ? *g : s.config.fault.g_levels.back();
+    fo.specimen = *specimen;
+    const FaultResult r = run_fault(s.config, fo, s.context(fault_dir_name(fo.g_level)));
+    std::printf("%s: throw %.3f mm at %s g, speed %.4g m/s (inertial number %.3g, %s), %ld "
+                "steps, %.0f s%s\n",
+                fault_dir_name(r.g_level).c_str(), r.final_throw_m * 1e3,
+                g_label(r.g_level).c_str(), r.speed.speed_m_s, r.speed.inertial_number,
+                r.speed.limit.c_str(), r.steps_fault, r.seconds,
+                r.skipped ? " (finished before)" : "");
+    std::printf("results: %s\n", r.dir.c_str());
+  });
+}
+
+}  // namespace scarp::cli

@@ -1,0 +1,817 @@
+#include "experiment/analyze.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "analysis/markers.h"
+#include "analysis/strain.h"
+#include "analysis/surface.h"
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+#include "engine/world.h"
+#include "experiment/container.h"
+#include "experiment/fault.h"
+#include "experiment/outputs.h"
+#include "experiment/specimen.h"
+#include "io/csv.h"
+#include "output/json.h"
+#include "output/plot.h"
+
+namespace scarp {
+
+namespace fs = std::filesystem;
+using analysis::kNaN;
+
+// ---------------------------------------------------------------------------------------------
+// inputs
+
+std::vector<MeasuredProfile> read_measured_profiles(const std::string& path) {
+  const CsvTable t = read_csv(path, {"x_mm", "dy_mm", "throw_mm", "g_level"});
+  const std::size_t cx = t.column("x_mm"), cd = t.column("dy_mm"), ct = t.column("throw_mm"),
+                    cg = t.column("g_level");
+  std::map<std::pair<long, long>, MeasuredProfile> by;  // keyed on (g, throw) in micro units
+  for (const auto& row : t.rows) {
+    const auto key = std::make_pair(std::lround(row[cg] * 1e6), std::lround(row[ct] * 1e3));
+    MeasuredProfile& m = by[key];
+    m.g_level = row[cg];
+    m.throw_m = row[ct] * 1e-3;
+    m.x_m.push_back(row[cx] * 1e-3);
+    m.dy_m.push_back(row[cd] * 1e-3);
+  }
+  std::vector<MeasuredProfile> out;
+  for (auto& [k, m] : by) {
+    std::vector<std::size_t> order(m.x_m.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return m.x_m[a] < m.x_m[b]; });
+    MeasuredProfile s;
+    s.g_level = m.g_level;
+    s.throw_m = m.throw_m;
+    for (std::size_t i : order) s.x_m.push_back(m.x_m[i]), s.dy_m.push_back(m.dy_m[i]);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+ProfileSet read_profiles(const std::string& dir) {
+  const CsvTable t = read_csv(dir + "/profiles.csv", {"x_mm"});
+  ProfileSet p;
+  p.x_m = t.values("x_mm");
+  for (double& x : p.x_m) x *= 1e-3;
+  const std::string pre = "dy_mm_at_";
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    const std::string& name = t.columns[c];
+    if (name.rfind(pre, 0) != 0) continue;
+    std::string lab = name.substr(pre.size());
+    double target = kNaN;
+    try {
+      std::string v = lab;
+      if (v.size() > 2 && v.substr(v.size() - 2) == "mm") v.resize(v.size() - 2);
+      target = std::stod(v) * 1e-3;
+    } catch (const std::exception&) {
+      throw InputError(dir + "/profiles.csv:1: column '" + name + "' does not name a throw");
+    }
+    p.labels.push_back(lab);
+    p.target_m.push_back(target);
+    std::vector<double> dy = t.values(name);
+    for (double& v : dy) v *= 1e-3;
+    p.dy_m.push_back(std::move(dy));
+  }
+  p.throw_m = p.target_m;
+  if (fs::exists(dir + "/reaction.csv")) {
+    const CsvTable r = read_csv(dir + "/reaction.csv", {"throw_mm"});
+    const std::vector<double> h = r.values("throw_mm");
+    if (h.size() == p.target_m.size())
+      for (std::size_t k = 0; k < h.size(); ++k) p.throw_m[k] = h[k] * 1e-3;
+  }
+  return p;
+}
+
+ExperimentConfig config_for_run(const std::string& run_dir) {
+  const fs::path parent = fs::absolute(fs::path(run_dir)).lexically_normal().parent_path();
+  const std::string toml = (parent / "experiment.toml").string();
+  ExperimentConfig c;
+  if (fs::exists(toml)) c = load_experiment(toml);
+  c.output.dir = parent.string();
+  return c;
+}
+
+AnalysisWindows analysis_windows(const ExperimentConfig& c, double dmax) {
+  AnalysisWindows w;
+  const double H = c.specimen.height_m;
+  const double L = c.specimen.box_left_m, R = c.specimen.box_right_m;
+  const double h = 3.36 * dmax;
+  w.metrics.smoothing_half_width_m = h;
+  w.metrics.plateau_x_min_m = L + 0.1 * H;
+  w.metrics.plateau_x_max_m = std::max(L + 0.2 * H, -0.45 * H);
+  w.metrics.far_field_x_min_m = std::min(2.0 * H, 0.5 * R);
+  w.metrics.far_field_x_max_m = std::max(w.metrics.far_field_x_min_m + 0.1 * H, R - 0.25 * H);
+  double ux = 0, uy = 0;
+  block_direction(c.fault.dip_deg, c.fault.sense, ux, uy);
+  const double slip = c.fault.throw_m / std::fabs(uy);
+  const double wall4 = L + std::max(0.0, slip * ux);
+  w.hinges.half_width_m = h;
+  w.hinges.x_min_m = std::max(wall4, c.fault.scan_x_min_m) + h;
+  w.hinges.x_max_m = std::min(R, c.fault.scan_x_max_m) - h;
+  w.hinges.left_hinge_concave_down = c.fault.sense != "normal";
+  w.outcrop.metrics = w.metrics;
+  w.outcrop.max_width_m = 0.25 * H;
+  w.hinge_grid_m = std::max(1e-4, std::min(0.001, dmax / 3.0));
+  w.strain_cutoff_m = 2.0 * dmax;
+  return w;
+}
+
+namespace {
+
+double finite_or(double v, double d) { return std::isfinite(v) ? v : d; }
+
+// Sets key_mm (model) and prototype.key_m (x N) for a length in m.
+void set_length(Json& j, const std::string& key, double v_m, double N) {
+  j.set(key + "_mm", v_m * 1e3);
+  j["prototype"].set(key + "_m", v_m * N);
+}
+
+Json metrics_json(const analysis::SurfaceMetrics& m, double N) {
+  Json j = Json::object();
+  set_length(j, "footwall_level", m.footwall_level_m, N);
+  set_length(j, "plateau_uplift", m.plateau_uplift_m, N);
+  set_length(j, "scarp_x", m.scarp_x_m, N);
+  j.set("max_slope", m.max_slope);
+  j.set("max_slope_deg", m.max_slope_deg);
+  j.set("angular_distortion", m.angular_distortion);
+  set_length(j, "zone_start_x", m.zone_start_x_m, N);
+  set_length(j, "zone_end_x", m.zone_end_x_m, N);
+  set_length(j, "zone_width", m.zone_width_m, N);
+  set_length(j, "slope_zone_start_x", m.slope_zone_start_x_m, N);
+  set_length(j, "slope_zone_end_x", m.slope_zone_end_x_m, N);
+  set_length(j, "equivalent_width", m.equivalent_width_m, N);
+  return j;
+}
+
+std::vector<double> mm(const std::vector<double>& v) {
+  std::vector<double> o(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) o[i] = v[i] * 1e3;
+  return o;
+}
+
+double percentile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double a) { return !std::isfinite(a); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  return v[k];
+}
+
+struct Matched {
+  std::vector<double> x0, y0, th0, x1, y1, th1, r;
+  std::vector<int> tag;
+};
+
+// The disks of both states matched by id (in the order of the final state).
+Matched match_states(const World& w0, const World& w1) {
+  std::map<long, std::size_t> idx0;
+  for (std::size_t i = 0; i < w0.size(); ++i) idx0[w0.id()[i]] = i;
+  Matched m;
+  for (std::size_t i = 0; i < w1.size(); ++i) {
+    const auto it = idx0.find(w1.id()[i]);
+    if (it == idx0.end()) continue;
+    const std::size_t j = it->second;
+    m.x0.push_back(w0.x()[j]);
+    m.y0.push_back(w0.y()[j]);
+    m.th0.push_back(w0.theta()[j]);
+    m.tag.push_back(w0.tag()[j]);
+    m.x1.push_back(w1.x()[i]);
+    m.y1.push_back(w1.y()[i]);
+    m.th1.push_back(w1.theta()[i]);
+    m.r.push_back(w1.radius()[i]);
+  }
+  return m;
+}
+
+// x range of the close-up pictures: the hanging wall and 1.5 H of the footwall.
+std::pair<double, double> closeup_mm(const ExperimentConfig& c) {
+  return {c.specimen.box_left_m * 1e3,
+          std::min(c.specimen.box_right_m, 1.5 * c.specimen.height_m) * 1e3};
+}
+
+plot::Style line_style(std::string label, plot::Color color, double width = 1.4) {
+  plot::Style s;
+  s.label = std::move(label);
+  s.color = color;
+  s.width = width;
+  return s;
+}
+
+void draw_measured(plot::Axes& ax, const std::vector<MeasuredProfile>& meas, double throw_m,
+                   bool label) {
+  for (const MeasuredProfile& m : meas) {
+    if (std::fabs(m.throw_m - throw_m) > 1e-4) continue;
+    plot::Style s = line_style(label ? "measured" : "", plot::Color::gray(0.15), 1.2);
+    s.dash = plot::Dash::Dashed;
+    ax.line(mm(m.x_m), mm(m.dy_m), s);
+  }
+}
+
+// Surface profiles at every capture (the paper's Fig. 8), measured ones dashed.
+void fig_profiles(const std::string& stem, const RunAnalysis& a, const ExperimentConfig& c,
+                  bool snapshots_only) {
+  plot::Figure fig(640, 380);
+  plot::Axes& ax = fig.axes();
+  const std::string g = g_label(a.g_level);
+  ax.title(snapshots_only ? "Surface profiles at the snapshot throws, " + g + " g (cf. Fig. 17)"
+                          : "Surface deformation profiles, " + g + " g (cf. Fig. 8)");
+  ax.xlabel("x (mm)").ylabel("dy (mm)");
+  const auto [x0, x1] = closeup_mm(c);
+  ax.xlim(x0, x1);
+  const std::size_t n = a.profiles.dy_m.size();
+  bool labelled_meas = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = a.profiles.target_m[k];
+    bool snap = false;
+    for (double s : c.fault.snapshot_throws_m) snap = snap || std::fabs(s - t) < 1e-9;
+    snap = snap || k + 1 == n;
+    if (snapshots_only && !snap) continue;
+    const plot::Color col =
+        plot::colormap(plot::Colormap::Viridis, n > 1 ? 0.9 * static_cast<double>(k) / static_cast<double>(n - 1) : 0.0);
+    plot::Style s = line_style(snap ? "h = " + throw_label(t) : "", col, snap ? 1.6 : 0.8);
+    if (snapshots_only) {
+      s.marker = plot::Marker::Circle;
+      s.marker_size = 3;
+      s.hollow = true;
+    }
+    ax.line(mm(a.profiles.x_m), mm(a.profiles.dy_m[k]), s);
+    if (snap) {
+      const bool before = labelled_meas;
+      for (const MeasuredProfile& m : a.measured_profiles)
+        labelled_meas = labelled_meas || std::fabs(m.throw_m - t) <= 1e-4;
+      draw_measured(ax, a.measured_profiles, t, !before && labelled_meas);
+    }
+  }
+  ax.vline(0.0, line_style("", plot::Color::gray(0.5), 0.8));
+  ax.legend(plot::Loc::UpperRight);
+  plot::save(fig, stem);
+}
+
+// Marker layers after faulting with the distortion zone bounds (Figs. 18, 19).
+void fig_markers(const std::string& stem, const RunAnalysis& a, const Matched& m,
+                 const World& w1, const ExperimentConfig& c) {
+  const auto [x0, x1] = closeup_mm(c);
+  const double ymax = (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10;
+  plot::Figure fig(820, 0);
+  plot::Axes& ax = fig.axes();
+  ax.title("Marker layers after h = " + throw_label(a.final_throw_m) + " at " +
+           g_label(a.g_level) + " g, with the major distortion zone (cf. Figs. 18, 19)");
+  ax.xlabel("x (mm)").ylabel("y (mm)").equal_aspect().grid(false);
+  ax.xlim(x0, x1).ylim(-5, ymax);
+  plot::DiskLayer d;
+  for (std::size_t i = 0; i < m.x1.size(); ++i) {
+    if (m.tag[i] <= 0) continue;
+    d.x.push_back(m.x1[i] * 1e3);
+    d.y.push_back(m.y1[i] * 1e3);
+    d.r.push_back(m.r[i] * 1e3);
+    d.category.push_back(m.tag[i]);
+  }
+  ax.disks(std::move(d));
+  for (const analysis::LayerHinges& h : a.hinges) {
+    plot::Style s = line_style("", plot::Color::gray(0.6), 0.6);
+    s.dash = plot::Dash::Dotted;
+    const double xs[2] = {x0, x1}, ys[2] = {h.elevation_m * 1e3, h.elevation_m * 1e3};
+    ax.line(xs, ys, s);
+  }
+  std::vector<double> ux, uy, lx, ly;
+  for (const analysis::ZoneLevel& z : a.zone.levels) {
+    ux.push_back(z.upper_x_m * 1e3), uy.push_back(z.upper_y_m * 1e3);
+    lx.push_back(z.lower_x_m * 1e3), ly.push_back(z.lower_y_m * 1e3);
+  }
+  plot::Style up = line_style("upper bound (hanging-wall hinges)", plot::Color::gray(0.05), 1.8);
+  up.dash = plot::Dash::Dashed;
+  up.marker = plot::Marker::Square;
+  up.marker_size = 4;
+  plot::Style lo = line_style("lower bound (footwall hinges)", plot::Color::hex(0xd62728), 1.8);
+  lo.dash = plot::Dash::Dashed;
+  lo.marker = plot::Marker::Circle;
+  lo.marker_size = 4;
+  if (!ux.empty()) ax.line(ux, uy, up);
+  if (!lx.empty()) ax.line(lx, ly, lo);
+  for (const Wall& wl : w1.walls()) {
+    const double xs[2] = {wl.ax * 1e3, wl.bx * 1e3}, ys[2] = {wl.ay * 1e3, wl.by * 1e3};
+    ax.line(xs, ys, line_style("", plot::Color::gray(0.2), 2.0));
+  }
+  ax.legend(plot::Loc::UpperRight);
+  plot::save(fig, stem);
+}
+
+// Disks coloured by a value (shear strain, rotation).
+void fig_disk_values(const std::string& stem, const std::string& title, const Matched& m,
+                     const std::vector<double>& value, const std::string& label, bool signed_,
+                     const ExperimentConfig& c) {
+  const auto [x0, x1] = closeup_mm(c);
+  const double ymax = (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10;
+  plot::Figure fig(820, 0);
+  plot::Axes& ax = fig.axes();
+  ax.title(title).xlabel("x (mm)").ylabel("y (mm)").equal_aspect().grid(false);
+  ax.xlim(x0, x1).ylim(-5, ymax);
+  plot::DiskLayer d;
+  std::vector<double> mag;
+  for (std::size_t i = 0; i < m.x1.size(); ++i) {
+    const double xm = m.x1[i] * 1e3;
+    if (xm < x0 - 5 || xm > x1 + 5) continue;
+    d.x.push_back(xm);
+    d.y.push_back(m.y1[i] * 1e3);
+    d.r.push_back(m.r[i] * 1e3);
+    d.value.push_back(value[i]);
+    mag.push_back(std::fabs(value[i]));
+  }
+  const double top = finite_or(percentile(mag, 0.98), 1.0);
+  d.cmap = signed_ ? plot::Colormap::Diverging : plot::Colormap::Viridis;
+  if (signed_) {
+    d.vmin = -std::max(top, 1e-12);
+    d.vmax = std::max(top, 1e-12);
+  } else {
+    d.vmin = 0.0;
+    d.vmax = std::max(top, 1e-12);
+  }
+  d.colorbar_label = label;
+  ax.disks(std::move(d));
+  plot::save(fig, stem);
+}
+
+void fig_reaction(const std::string& stem, const RunAnalysis& a) {
+  plot::Figure fig(560, 340);
+  plot::Axes& ax = fig.axes();
+  ax.title("Force of the sand on the block, " + g_label(a.g_level) + " g");
+  ax.xlabel("throw h (mm)").ylabel("force (kN per m)");
+  std::vector<double> fx, fy;
+  for (double v : a.reaction_fx) fx.push_back(v * 1e-3);
+  for (double v : a.reaction_fy) fy.push_back(v * 1e-3);
+  plot::Style sx = line_style("horizontal Fx", plot::cycle_color(0));
+  sx.marker = plot::Marker::Circle;
+  sx.marker_size = 3;
+  plot::Style sy = line_style("vertical Fy", plot::cycle_color(1));
+  sy.marker = plot::Marker::Square;
+  sy.marker_size = 3;
+  ax.line(mm(a.reaction_throw_m), fx, sx);
+  ax.line(mm(a.reaction_throw_m), fy, sy);
+  ax.legend(plot::Loc::Best);
+  plot::save(fig, stem);
+}
+
+void fig_metrics(const std::string& stem, const RunAnalysis& a) {
+  plot::Figure fig(560, 520, 2, 1);
+  fig.share_x();
+  std::vector<double> up, start, end, slope;
+  for (const analysis::SurfaceMetrics& m : a.metrics) {
+    up.push_back(m.plateau_uplift_m * 1e3);
+    start.push_back(m.zone_start_x_m * 1e3);
+    end.push_back(m.zone_end_x_m * 1e3);
+    slope.push_back(m.max_slope_deg);
+  }
+  const std::vector<double> h = mm(a.profiles.throw_m);
+  plot::Axes& a0 = fig.axes(0);
+  a0.title("Surface deformation zone vs throw, " + g_label(a.g_level) + " g");
+  a0.ylabel("x (mm)");
+  plot::Style s0 = line_style("deformation begins (hanging-wall edge)", plot::cycle_color(0));
+  s0.marker = plot::Marker::Circle;
+  s0.marker_size = 3;
+  plot::Style s1 = line_style("footwall edge", plot::cycle_color(1));
+  s1.marker = plot::Marker::Square;
+  s1.marker_size = 3;
+  a0.line(h, start, s0).line(h, end, s1);
+  plot::Style ref = line_style("paper: about -60 mm", plot::Color::gray(0.4), 1.0);
+  ref.dash = plot::Dash::Dashed;
+  a0.hline(-60.0, ref);
+  a0.legend(plot::Loc::Best);
+  plot::Axes& a1 = fig.axes(1, 0);
+  a1.xlabel("throw h (mm)").ylabel("value");
+  plot::Style s2 = line_style("plateau uplift (mm)", plot::cycle_color(2));
+  s2.marker = plot::Marker::Diamond;
+  s2.marker_size = 3;
+  plot::Style s3 = line_style("max surface slope (°)", plot::cycle_color(3));
+  s3.marker = plot::Marker::TriangleUp;
+  s3.marker_size = 3;
+  a1.line(h, up, s2).line(h, slope, s3);
+  a1.legend(plot::Loc::Best);
+  plot::save(fig, stem);
+}
+
+Json zone_json(const RunAnalysis& a) {
+  const double N = a.g_level;
+  Json z = Json::object();
+  Json levels = Json::array();
+  for (const analysis::ZoneLevel& l : a.zone.levels) {
+    Json e = Json::object();
+    e.set("layer", l.tag);
+    set_length(e, "elevation", l.elevation_m, N);
+    set_length(e, "upper_x", l.upper_x_m, N);
+    set_length(e, "upper_y", l.upper_y_m, N);
+    set_length(e, "lower_x", l.lower_x_m, N);
+    set_length(e, "lower_y", l.lower_y_m, N);
+    set_length(e, "width", l.width_m, N);
+    set_length(e, "centre_x", l.centre_x_m, N);
+    set_length(e, "band_width", l.band_width_m, N);
+    levels.push(std::move(e));
+  }
+  z.set("levels", std::move(levels));
+  std::size_t both = 0;
+  for (const analysis::LayerHinges& h : a.hinges) both += h.hinges.found() ? 1 : 0;
+  z.set("layers", static_cast<long>(a.hinges.size()));
+  z.set("layers_with_both_hinges", static_cast<long>(both));
+  set_length(z, "mean_width", a.zone.mean_width_m, N);
+  set_length(z, "max_width", a.zone.max_width_m, N);
+  set_length(z, "mean_band_width", a.zone.mean_band_width_m, N);
+  z.set("near_surface_dip_deg", a.zone.near_surface_dip_deg);
+  z.set("fault_dip_deg", a.dip_deg);
+  z.set("curves_over_footwall", a.curves_over_footwall);
+  return z;
+}
+
+}  // namespace
+
+RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir, bool figures,
+                              const StageContext* ctx) {
+  if (!fs::exists(dir + "/initial.scarp") || !fs::exists(dir + "/specimen.scarp") ||
+      !fs::exists(dir + "/profiles.csv"))
+    throw InputError(dir + ": not a finished fault run (needs initial.scarp, specimen.scarp and "
+                           "profiles.csv; run scarp fault first)");
+  RunAnalysis a;
+  a.dir = dir;
+  SpecimenInfo i0, i1;
+  const World w0 = load_specimen(dir + "/initial.scarp", &i0);
+  const World w1 = load_specimen(dir + "/specimen.scarp", &i1);
+  a.g_level = i1.g_level;
+  a.height_m = c.specimen.height_m;
+  a.dip_deg = c.fault.dip_deg;
+  const double N = a.g_level;
+  double dmax = 0;
+  for (double r : w1.radius()) dmax = std::max(dmax, 2.0 * r);
+  a.windows = analysis_windows(c, dmax);
+  const AnalysisWindows& win = a.windows;
+
+  // ----- surface -----
+  a.profiles = read_profiles(dir);
+  if (fs::exists(dir + "/reaction.csv")) {
+    const CsvTable r = read_csv(dir + "/reaction.csv", {"throw_mm", "fx_N_per_m", "fy_N_per_m"});
+    a.reaction_throw_m = r.values("throw_mm");
+    for (double& v : a.reaction_throw_m) v *= 1e-3;
+    a.reaction_fx = r.values("fx_N_per_m");
+    a.reaction_fy = r.values("fy_N_per_m");
+  }
+  double ddx = 0, ddy = 0;
+  w1.group_displacement(kBlockGroup, ddx, ddy);
+  a.final_throw_m = std::fabs(ddy);
+  for (const auto& dy : a.profiles.dy_m)
+    a.metrics.push_back(analysis::surface_metrics(a.profiles.x_m, dy, win.metrics));
+  if (!a.metrics.empty()) a.final_metrics = a.metrics.back();
+  if (!a.profiles.dy_m.empty()) {
+    a.outcrop = analysis::rupture_outcrop_throw(a.profiles.throw_m, a.profiles.x_m,
+                                                a.profiles.dy_m, win.outcrop);
+    a.slope_outcrop_throw_m = analysis::first_throw_slope_exceeds(
+        a.profiles.throw_m, a.profiles.x_m, a.profiles.dy_m, 30.0, win.metrics);
+  }
+
+  // ----- marker layers, distortion zone -----
+  const Matched m = match_states(w0, w1);
+  const std::vector<double> grid =
+      analysis::uniform_samples(win.hinges.x_min_m, win.hinges.x_max_m, win.hinge_grid_m);
+  a.hinges = analysis::layer_hinges_from_disks(m.x0, m.y0, m.x1, m.y1, m.tag, grid, win.hinges);
+  a.zone = analysis::distortion_zone(a.hinges);
+  a.curves_over_footwall =
+      std::isfinite(a.zone.near_surface_dip_deg) && a.zone.near_surface_dip_deg < a.dip_deg;
+
+  // ----- horizontal strain of the surface -----
+  const std::vector<double> scan_x = analysis::uniform_samples(
+      c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
+  {
+    const analysis::SurfaceScan s0 = analysis::scan_surface(m.x0, m.y0, m.r, scan_x);
+    const std::vector<std::size_t> top = analysis::surface_disks(s0);
+    const analysis::HorizontalStrain hs = analysis::horizontal_strain(
+        m.x0, m.x1, scan_x, win.metrics.smoothing_half_width_m, top);
+    for (std::size_t i = 0; i < hs.x_m.size(); ++i) {
+      const double e = hs.strain[i];
+      if (!std::isfinite(e) || hs.x_m[i] < win.hinges.x_min_m || hs.x_m[i] > win.hinges.x_max_m)
+        continue;
+      if (!std::isfinite(a.max_extension) || e > a.max_extension)
+        a.max_extension = e, a.x_max_extension_m = hs.x_m[i];
+      if (!std::isfinite(a.max_shortening) || e < a.max_shortening)
+        a.max_shortening = e, a.x_max_shortening_m = hs.x_m[i];
+    }
+  }
+
+  // ----- shear strain, rotation -----
+  const std::vector<analysis::DiskStrain> ds =
+      analysis::disk_strain(m.x0, m.y0, m.x1, m.y1, win.strain_cutoff_m);
+  std::vector<double> shear(ds.size()), rot(ds.size());
+  for (std::size_t i = 0; i < ds.size(); ++i) {
+    shear[i] = ds[i].ok ? ds[i].shear : kNaN;
+    rot[i] = (m.th1[i] - m.th0[i]) * 180.0 / std::numbers::pi;
+    if (ds[i].ok && (!std::isfinite(a.max_shear_strain) || ds[i].shear > a.max_shear_strain))
+      a.max_shear_strain = ds[i].shear;
+  }
+
+  // ----- measured profiles -----
+  if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv)) {
+    for (MeasuredProfile& mp : read_measured_profiles(c.output.measured_profiles_csv)) {
+      if (std::fabs(mp.g_level - N) > 1e-6) continue;
+      for (std::size_t k = 0; k < a.profiles.target_m.size(); ++k) {
+        if (std::fabs(a.profiles.target_m[k] - mp.throw_m) > 1e-4) continue;
+        MeasuredComparison mc;
+        mc.throw_m = mp.throw_m;
+        double s2 = 0;
+        for (std::size_t i = 0; i < mp.x_m.size(); ++i) {
+          const double sim = analysis::interpolate(a.profiles.x_m, a.profiles.dy_m[k], mp.x_m[i]);
+          if (!std::isfinite(sim)) continue;
+          const double d = sim - mp.dy_m[i];
+          s2 += d * d;
+          mc.max_abs_m = std::max(mc.max_abs_m, std::fabs(d));
+          ++mc.points;
+        }
+        mc.rms_m = mc.points ? std::sqrt(s2 / static_cast<double>(mc.points)) : kNaN;
+        a.measured.push_back(mc);
+        break;
+      }
+      a.measured_profiles.push_back(std::move(mp));
+    }
+  }
+
+  // ----- figures -----
+  const std::string out = dir + "/analysis";
+  fs::create_directories(out);
+  if (figures) {
+    const std::string g = g_label(N);
+    fig_profiles(out + "/fig8_profiles", a, c, false);
+    fig_profiles(out + "/fig17_profiles_snapshots", a, c, true);
+    fig_markers(out + "/fig19_markers_zone", a, m, w1, c);
+    const auto [x0, x1] = closeup_mm(c);
+    draw_bed(out + "/bed_layers", w1,
+             "Faulted bed at " + g + " g, h = " + throw_label(a.final_throw_m) +
+                 ", coloured by marker layer",
+             {x0, x1});
+    fig_disk_values(out + "/bed_shear_strain", "Shear strain since the start of faulting, " + g + " g",
+                    m, shear, "shear strain", false, c);
+    fig_disk_values(out + "/bed_rotation", "Disk rotation since the start of faulting, " + g + " g",
+                    m, rot, "rotation (°)", true, c);
+    if (!a.reaction_throw_m.empty()) fig_reaction(out + "/reaction", a);
+    if (!a.metrics.empty()) fig_metrics(out + "/surface_metrics", a);
+    a.figures = {"analysis/fig8_profiles", "analysis/fig17_profiles_snapshots",
+                 "analysis/fig19_markers_zone", "analysis/bed_layers",
+                 "analysis/bed_shear_strain", "analysis/bed_rotation"};
+    if (!a.reaction_throw_m.empty()) a.figures.push_back("analysis/reaction");
+    if (!a.metrics.empty()) a.figures.push_back("analysis/surface_metrics");
+  }
+
+  // ----- summary.json -----
+  Json j = Json::object();
+  j.set("stage", "analyze");
+  j.set("g_level", N);
+  j.set("run", fs::path(dir).filename().string());
+  j.set("prototype_scale", N);
+  set_length(j, "height", a.height_m, N);
+  set_length(j, "final_throw", a.final_throw_m, N);
+  j.set("final_throw_ratio_percent", 100.0 * a.final_throw_m / a.height_m);
+  j.set("surface", metrics_json(a.final_metrics, N));
+  Json by = Json::array();
+  for (std::size_t k = 0; k < a.metrics.size(); ++k) {
+    Json e = metrics_json(a.metrics[k], N);
+    set_length(e, "throw", a.profiles.throw_m[k], N);
+    by.push(std::move(e));
+  }
+  j.set("surface_by_throw", std::move(by));
+  Json hs = Json::object();
+  hs.set("max_extension", a.max_extension);
+  set_length(hs, "x_max_extension", a.x_max_extension_m, N);
+  hs.set("max_shortening", a.max_shortening);
+  set_length(hs, "x_max_shortening", a.x_max_shortening_m, N);
+  j.set("horizontal_strain", std::move(hs));
+  j.set("distortion_zone", zone_json(a));
+  Json oc = Json::object();
+  oc.set("reached", a.outcrop.reached);
+  set_length(oc, "throw", a.outcrop.throw_m, N);
+  oc.set("throw_ratio_percent", 100.0 * a.outcrop.throw_m / a.height_m);
+  {
+    std::vector<double> w = a.outcrop.increment_width_m;
+    for (double& v : w) v *= 1e3;
+    oc.set("increment_width_mm", Json::array(w));
+  }
+  set_length(oc, "max_increment_width", win.outcrop.max_width_m, N);
+  set_length(oc, "throw_slope_over_30deg", a.slope_outcrop_throw_m, N);
+  j.set("rupture_outcrop", std::move(oc));
+  Json sh = Json::object();
+  sh.set("max_shear_strain", a.max_shear_strain);
+  set_length(sh, "neighbour_cutoff", win.strain_cutoff_m, N);
+  j.set("particles", std::move(sh));
+  Json re = Json::object();
+  if (!a.reaction_fy.empty()) {
+    re.set("final_fx_N_per_m", a.reaction_fx.back());
+    re.set("final_fy_N_per_m", a.reaction_fy.back());
+    re.set("max_abs_fy_N_per_m", std::fabs(*std::max_element(
+        a.reaction_fy.begin(), a.reaction_fy.end(),
+        [](double p, double q) { return std::fabs(p) < std::fabs(q); })));
+  }
+  j.set("reaction", std::move(re));
+  Json me = Json::array();
+  for (const MeasuredComparison& mc : a.measured) {
+    Json e = Json::object();
+    e.set("throw_mm", mc.throw_m * 1e3);
+    e.set("rms_mm", mc.rms_m * 1e3);
+    e.set("max_abs_mm", mc.max_abs_m * 1e3);
+    e.set("points", static_cast<long>(mc.points));
+    me.push(std::move(e));
+  }
+  j.set("measured", std::move(me));
+  Json op = Json::object();
+  set_length(op, "smoothing_half_width", win.metrics.smoothing_half_width_m, N);
+  set_length(op, "plateau_x_min", win.metrics.plateau_x_min_m, N);
+  set_length(op, "plateau_x_max", win.metrics.plateau_x_max_m, N);
+  set_length(op, "far_field_x_min", win.metrics.far_field_x_min_m, N);
+  set_length(op, "far_field_x_max", win.metrics.far_field_x_max_m, N);
+  set_length(op, "hinge_x_min", win.hinges.x_min_m, N);
+  set_length(op, "hinge_x_max", win.hinges.x_max_m, N);
+  set_length(op, "hinge_grid", win.hinge_grid_m, N);
+  j.set("options", std::move(op));
+  std::vector<std::string> figs;
+  for (const std::string& f : a.figures) figs.push_back(f.substr(std::string("analysis/").size()));
+  j.set("figures", Json::array(figs));
+  write_json(out + "/summary.json", j);
+  if (ctx)
+    ctx->event("analyze", fs::path(dir).filename().string() + ": band width " +
+                              std::to_string(a.zone.mean_band_width_m * 1e3) + " mm, " +
+                              std::to_string(a.zone.levels.size()) + " layers with both hinges");
+  return a;
+}
+
+namespace {
+
+// The fault-<N>g folders under root, ascending N.
+std::vector<std::pair<double, std::string>> find_runs(const ExperimentConfig& c) {
+  std::map<double, std::string> runs;
+  for (double g : c.fault.g_levels) {
+    const std::string d = c.output.dir + "/" + fault_dir_name(g);
+    if (fault_finished(d)) runs[g] = d;
+  }
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(c.output.dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (!e.is_directory() || n.rfind("fault-", 0) != 0 || n.size() < 8 || n.back() != 'g') continue;
+    try {
+      const double g = std::stod(n.substr(6, n.size() - 7));
+      if (fault_dir_name(g) == n && fault_finished(e.path().string())) runs.emplace(g, e.path().string());
+    } catch (const std::exception&) {
+    }
+  }
+  return {runs.begin(), runs.end()};
+}
+
+}  // namespace
+
+StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) {
+  StudyAnalysis s;
+  for (const auto& [g, d] : find_runs(c)) s.runs.push_back(analyze_fault_run(c, d, c.output.figures, &ctx));
+  const std::string out = c.output.dir + "/analyze";
+  fs::create_directories(out);
+  std::vector<MeasuredProfile> meas;
+  if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv))
+    meas = read_measured_profiles(c.output.measured_profiles_csv);
+
+  if (s.runs.size() >= 2) {
+    const RunAnalysis& lo = s.runs.front();
+    const RunAnalysis& hi = s.runs.back();
+    bool widest = true, narrowest = true, steepest = true;
+    for (const RunAnalysis& r : s.runs) {
+      if (&r != &lo) {
+        widest = widest && finite_or(lo.zone.mean_band_width_m, -1) > finite_or(r.zone.mean_band_width_m, 1e9);
+        steepest = steepest && finite_or(lo.final_metrics.max_slope_deg, -1) >
+                                   finite_or(r.final_metrics.max_slope_deg, 1e9);
+      }
+      if (&r != &hi)
+        narrowest = narrowest && finite_or(hi.zone.mean_band_width_m, 1e9) < finite_or(r.zone.mean_band_width_m, -1);
+    }
+    s.widest_band_at_lowest_g = widest;
+    s.narrowest_band_at_highest_g = narrowest;
+    s.steepest_slope_at_lowest_g = steepest;
+  }
+
+  if (c.output.figures && !s.runs.empty()) {
+    // Fig. 9: the g-levels stacked, highest on top as in the paper
+    const int n = static_cast<int>(s.runs.size());
+    plot::Figure fig(640, 0, n, 1);
+    fig.share_x();
+    fig.title("Surface deformation profiles at different g-levels (cf. Fig. 9)");
+    const auto [x0, x1] = closeup_mm(c);
+    for (int p = 0; p < n; ++p) {
+      const RunAnalysis& a = s.runs[static_cast<std::size_t>(n - 1 - p)];
+      plot::Axes& ax = fig.axes(p, 0);
+      char panel[64];
+      std::snprintf(panel, sizeof panel, "(%c) %s g", static_cast<char>('a' + p),
+                    g_label(a.g_level).c_str());
+      ax.title(panel);
+      ax.ylabel("dy (mm)").xlim(x0, x1);
+      if (p == n - 1) ax.xlabel("x (mm)");
+      const std::size_t K = a.profiles.dy_m.size();
+      for (std::size_t k = 0; k < K; ++k) {
+        const double t = a.profiles.target_m[k];
+        bool snap = k + 1 == K;
+        for (double st : c.fault.snapshot_throws_m) snap = snap || std::fabs(st - t) < 1e-9;
+        if (!snap) continue;
+        const plot::Color col = plot::colormap(
+            plot::Colormap::Viridis, K > 1 ? 0.9 * static_cast<double>(k) / static_cast<double>(K - 1) : 0.0);
+        ax.line(mm(a.profiles.x_m), mm(a.profiles.dy_m[k]),
+                line_style(p == 0 ? "h = " + throw_label(t) : "", col));
+        std::vector<MeasuredProfile> mine;
+        for (const MeasuredProfile& mp : meas)
+          if (std::fabs(mp.g_level - a.g_level) < 1e-6) mine.push_back(mp);
+        draw_measured(ax, mine, t, false);
+      }
+      if (p == 0) ax.legend(plot::Loc::UpperRight);
+    }
+    plot::save(fig, out + "/fig9_profiles_by_g");
+    s.figures.push_back("analyze/fig9_profiles_by_g");
+
+    // Fig. 19: the distortion zones of the g-levels on one picture
+    plot::Figure zf(640, 0);
+    plot::Axes& ax = zf.axes();
+    ax.title("Major distortion zone at each g-level (cf. Fig. 19)");
+    ax.xlabel("x (mm)").ylabel("y (mm)").equal_aspect();
+    ax.xlim(x0, x1).ylim(0, (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10);
+    for (std::size_t r = 0; r < s.runs.size(); ++r) {
+      const RunAnalysis& a = s.runs[r];
+      std::vector<double> ux, uy, lx, ly;
+      for (const analysis::ZoneLevel& z : a.zone.levels) {
+        ux.push_back(z.upper_x_m * 1e3), uy.push_back(z.upper_y_m * 1e3);
+        lx.push_back(z.lower_x_m * 1e3), ly.push_back(z.lower_y_m * 1e3);
+      }
+      const plot::Color col = plot::cycle_color(r);
+      plot::Style up = line_style(g_label(a.g_level) + " g upper", col, 1.6);
+      up.marker = plot::Marker::Square;
+      up.marker_size = 3.5;
+      plot::Style lo = line_style(g_label(a.g_level) + " g lower", col, 1.6);
+      lo.dash = plot::Dash::Dashed;
+      lo.marker = plot::Marker::Circle;
+      lo.marker_size = 3.5;
+      if (!ux.empty()) ax.line(ux, uy, up);
+      if (!lx.empty()) ax.line(lx, ly, lo);
+    }
+    const double b = c.fault.dip_deg * std::numbers::pi / 180.0;
+    const double fx[2] = {0.0, c.specimen.height_m / std::tan(b) * 1e3},
+                 fy[2] = {0.0, c.specimen.height_m * 1e3};
+    plot::Style fs_ = line_style("fault plane projected", plot::Color::gray(0.5), 1.0);
+    fs_.dash = plot::Dash::Dotted;
+    ax.line(fx, fy, fs_);
+    ax.legend(plot::Loc::UpperRight);
+    plot::save(zf, out + "/fig19_zones_by_g");
+    s.figures.push_back("analyze/fig19_zones_by_g");
+
+    // band width against elevation
+    plot::Figure wf(560, 360);
+    plot::Axes& wa = wf.axes();
+    wa.title("Width of the distortion zone by elevation");
+    wa.xlabel("band width (mm)").ylabel("elevation of the layer (mm)");
+    for (std::size_t r = 0; r < s.runs.size(); ++r) {
+      std::vector<double> wv, ev;
+      for (const analysis::ZoneLevel& z : s.runs[r].zone.levels)
+        wv.push_back(z.width_m * 1e3), ev.push_back(z.elevation_m * 1e3);
+      plot::Style st = line_style(g_label(s.runs[r].g_level) + " g", plot::cycle_color(r));
+      st.marker = plot::Marker::Circle;
+      st.marker_size = 4;
+      wa.line(wv, ev, st);
+    }
+    wa.legend(plot::Loc::Best);
+    plot::save(wf, out + "/zone_width_by_elevation");
+    s.figures.push_back("analyze/zone_width_by_elevation");
+  }
+
+  Json j = Json::object();
+  j.set("stage", "analyze-study");
+  Json runs = Json::array();
+  for (const RunAnalysis& a : s.runs) {
+    Json e = Json::object();
+    e.set("g_level", a.g_level);
+    e.set("run", fs::path(a.dir).filename().string());
+    e.set("summary", fs::path(a.dir).filename().string() + "/analysis/summary.json");
+    set_length(e, "mean_band_width", a.zone.mean_band_width_m, a.g_level);
+    set_length(e, "mean_width", a.zone.mean_width_m, a.g_level);
+    set_length(e, "zone_start_x", a.final_metrics.zone_start_x_m, a.g_level);
+    set_length(e, "scarp_x", a.final_metrics.scarp_x_m, a.g_level);
+    e.set("max_slope_deg", a.final_metrics.max_slope_deg);
+    e.set("near_surface_dip_deg", a.zone.near_surface_dip_deg);
+    set_length(e, "outcrop_throw", a.outcrop.throw_m, a.g_level);
+    runs.push(std::move(e));
+  }
+  j.set("runs", std::move(runs));
+  Json tr = Json::object();
+  tr.set("judged", s.runs.size() >= 2);
+  tr.set("widest_band_at_lowest_g", s.widest_band_at_lowest_g);
+  tr.set("narrowest_band_at_highest_g", s.narrowest_band_at_highest_g);
+  tr.set("steepest_slope_at_lowest_g", s.steepest_slope_at_lowest_g);
+  j.set("trends", std::move(tr));
+  std::vector<std::string> figs;
+  for (const std::string& f : s.figures) figs.push_back(f.substr(std::string("analyze/").size()));
+  j.set("figures", Json::array(figs));
+  write_json(out + "/summary.json", j);
+  return s;
+}
+
+}  // namespace scarp

@@ -1,0 +1,112 @@
+// Analysis of saved fault runs (MODEL.md sections 8, 9; the paper's Secs. 2.3 and 4): the
+// surface profiles, the marker layers' distortion zone (shear band) by the paper's method, the
+// throw at which the rupture reaches the surface, surface metrics for setback distances, every
+// length at model scale and at prototype scale (x N), and figures like the paper's.
+//
+// A run folder (<output.dir>/fault-<N>g) is read back from its files only: initial.scarp,
+// specimen.scarp, profiles.csv, reaction.csv.  Outputs go to <run>/analysis/ (summary.json,
+// keys in docs/outputs.md, and the figures); the study-level comparison of the g-levels to
+// <output.dir>/analyze/.
+//
+// Windows and smoothing scale with the configured bed [decisions]:
+//   smoothing half width h = 3.36 x the largest disk diameter (10 mm for the paper's disks);
+//   hanging-wall plateau window [box_left + 0.1 H, -0.45 H] (-130..-90 mm for H = 200 mm);
+//   footwall far field [min(2 H, box_right / 2), box_right - H / 4] (400..800 mm);
+//   hinges searched on a 1 mm grid from the moved end wall + h to box_right - h;
+//   rupture outcrop: increments of equivalent width <= H / 4 (outcrop_throw in
+//   distortion_zone.h); shear strain (Falk-Langer) with a neighbour cutoff of 2 largest
+//   diameters.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analysis/distortion_zone.h"
+#include "analysis/surface_metrics.h"
+#include "config/experiment.h"
+#include "experiment/stage.h"
+
+namespace scarp {
+
+// Measured surface profiles (output.measured_profiles_csv: x_mm, dy_mm, throw_mm, g_level),
+// one entry per (g-level, throw), points sorted by x.
+struct MeasuredProfile {
+  double g_level = 0;
+  double throw_m = 0;
+  std::vector<double> x_m, dy_m;
+};
+std::vector<MeasuredProfile> read_measured_profiles(const std::string& csv_path);
+
+// A run's captured profiles (profiles.csv + the throws reached from reaction.csv).
+struct ProfileSet {
+  std::vector<double> x_m;
+  std::vector<double> target_m;  // from the column names
+  std::vector<double> throw_m;   // reached
+  std::vector<std::string> labels;
+  std::vector<std::vector<double>> dy_m;  // [capture][sample]
+};
+ProfileSet read_profiles(const std::string& run_dir);
+
+struct AnalysisWindows {
+  analysis::SurfaceMetricsOptions metrics;
+  analysis::HingeOptions hinges;
+  analysis::OutcropOptions outcrop;
+  double hinge_grid_m = 0.001;
+  double strain_cutoff_m = 0.006;
+};
+AnalysisWindows analysis_windows(const ExperimentConfig& c, double max_diameter_m);
+
+struct MeasuredComparison {
+  double throw_m = 0;
+  double rms_m = 0;         // RMS of (simulated - measured) at the measured x
+  double max_abs_m = 0;
+  std::size_t points = 0;
+};
+
+struct RunAnalysis {
+  std::string dir;
+  double g_level = 0;
+  double height_m = 0.2;
+  double dip_deg = 60;
+  double final_throw_m = 0;
+  AnalysisWindows windows;
+  ProfileSet profiles;
+  std::vector<double> reaction_throw_m, reaction_fx, reaction_fy;
+  std::vector<analysis::SurfaceMetrics> metrics;  // one per capture
+  analysis::SurfaceMetrics final_metrics;
+  analysis::OutcropResult outcrop;
+  double slope_outcrop_throw_m = analysis::kNaN;  // first throw with a surface slope > 30 deg
+  std::vector<analysis::LayerHinges> hinges;
+  analysis::DistortionZone zone;
+  bool curves_over_footwall = false;  // near-surface dip below the fault dip
+  double max_extension = analysis::kNaN, x_max_extension_m = analysis::kNaN;
+  double max_shortening = analysis::kNaN, x_max_shortening_m = analysis::kNaN;
+  double max_shear_strain = analysis::kNaN;
+  std::vector<MeasuredComparison> measured;
+  std::vector<MeasuredProfile> measured_profiles;  // of this g-level
+  std::vector<std::string> figures;  // stems (without .png/.svg) relative to dir
+};
+
+// Analyses one saved run and writes <run>/analysis/summary.json (and the figures when
+// `figures`).  Throws InputError when the folder does not hold a finished run.
+RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& run_dir,
+                              bool figures, const StageContext* ctx = nullptr);
+
+struct StudyAnalysis {
+  std::vector<RunAnalysis> runs;     // ascending g-level
+  std::vector<std::string> figures;  // stems relative to <output.dir>
+  // The paper's trends (MODEL.md section 9), judged on the runs present (false with < 2).
+  bool widest_band_at_lowest_g = false;
+  bool narrowest_band_at_highest_g = false;
+  bool steepest_slope_at_lowest_g = false;
+};
+
+// Every finished fault-<N>g run under output.dir for N in fault.g_levels (and any other
+// fault-*g folder found), plus the comparison between them in <output.dir>/analyze/.
+StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx);
+
+// The configuration a run folder was made with: <run>/../experiment.toml when present, else
+// the defaults with output.dir set to the run's parent.
+ExperimentConfig config_for_run(const std::string& run_dir);
+
+}  // namespace scarp

@@ -1,0 +1,691 @@
+#include "experiment/fault.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "analysis/bulk.h"
+#include "analysis/calibration.h"
+#include "analysis/surface.h"
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+#include "engine/guards.h"
+#include "engine/stiffness.h"
+#include "engine/world.h"
+#include "experiment/bed_measure.h"
+#include "experiment/container.h"
+#include "experiment/generate.h"
+#include "experiment/outputs.h"
+#include "experiment/specimen.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/progress.h"
+#include "io/run_log.h"
+#include "output/json.h"
+#include "output/vtk.h"
+
+namespace scarp {
+
+namespace fs = std::filesystem;
+
+std::string fault_dir_name(double g) { return "fault-" + g_label(g) + "g"; }
+
+std::string throw_label(double throw_m) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", throw_m * 1e3);
+  std::string s = buf;
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  if (s == "-0") s = "0";
+  return s + "mm";
+}
+
+std::vector<CapturePlan> capture_plan(const FaultConfig& f) {
+  std::vector<CapturePlan> p;
+  if (f.profile_every_m > 0) {
+    for (long k = 1;; ++k) {
+      const double t = static_cast<double>(k) * f.profile_every_m;
+      if (t > f.throw_m + 1e-9) break;
+      p.push_back({t, false});
+    }
+  }
+  for (double t : f.snapshot_throws_m) p.push_back({t, true});
+  p.push_back({f.throw_m, false});
+  std::stable_sort(p.begin(), p.end(), [](const CapturePlan& a, const CapturePlan& b) {
+    return a.throw_m < b.throw_m;
+  });
+  std::vector<CapturePlan> out;
+  for (const CapturePlan& c : p) {
+    if (!out.empty() && std::fabs(out.back().throw_m - c.throw_m) <= 1e-9) {
+      out.back().snapshot = out.back().snapshot || c.snapshot;
+      // keep the rounder of the two values (a snapshot throw is given exactly)
+      if (c.snapshot) out.back().throw_m = c.throw_m;
+    } else {
+      out.push_back(c);
+    }
+  }
+  // the final state is always a snapshot
+  if (!out.empty()) out.back().snapshot = true;
+  return out;
+}
+
+SpeedChoice choose_fault_speed(const ExperimentConfig& c, const World& w, double g_level) {
+  SpeedChoice s;
+  const std::size_t n = w.size();
+  double dsum = 0, dmin = 1e300, rho = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    dsum += 2.0 * w.radius()[i];
+    dmin = std::min(dmin, 2.0 * w.radius()[i]);
+    rho += w.density()[i];
+  }
+  if (n == 0) throw InputError("fault: the bed holds no disks");
+  s.mean_diameter_m = dsum / static_cast<double>(n);
+  rho /= static_cast<double>(n);
+  s.band_width_m = kBandWidthDiameters * s.mean_diameter_m;
+  const BedMeasure bm = measure_bed(
+      w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
+                        c.consolidation.central_fraction));
+  const double phi = bm.solid_fraction > 0 ? bm.solid_fraction : 0.846;
+  const double H = bm.surface_m > 0 ? bm.surface_m : c.specimen.height_m;
+  const double K0 = analysis::k0_from_friction_angle(c.calibration.phi_deg);
+  const double sigma_v = rho * phi * g_level * kStandardGravity * 0.5 * H;
+  s.mean_stress_Pa = 0.5 * (1.0 + K0) * sigma_v;
+  auto inertial = [&](double v) {
+    return analysis::inertial_number(analysis::band_shear_rate_1_s(v, s.band_width_m),
+                                     s.mean_diameter_m, rho, s.mean_stress_Pa);
+  };
+  if (c.fault.speed_m_s > 0) {
+    s.automatic = false;
+    s.speed_m_s = c.fault.speed_m_s;
+    s.limit = "configured (fault.speed_m_s)";
+  } else {
+    // I is linear in v: the largest speed at the limit, rounded down to 2 significant digits
+    const double v_i = c.fault.max_inertial_number / inertial(1.0);
+    const double mag = std::pow(10.0, std::floor(std::log10(v_i)) - 1.0);
+    double v = std::floor(v_i / mag * (1.0 + 1e-12)) * mag;
+    s.limit = "inertial number";
+    if (v > kMaxAutoSpeed) v = kMaxAutoSpeed, s.limit = "speed cap " + g_label(kMaxAutoSpeed) + " m/s";
+    World probe = w;  // dt() may refresh the time step: do it on a copy (the bed stays untouched)
+    const double dt = probe.dt();
+    const double v_step = kMaxStepFraction * dmin / dt;
+    if (v > v_step) v = v_step, s.limit = "block motion per step";
+    s.speed_m_s = v;
+  }
+  s.shear_rate_1_s = analysis::band_shear_rate_1_s(s.speed_m_s, s.band_width_m);
+  s.inertial_number = inertial(s.speed_m_s);
+  return s;
+}
+
+std::string find_fault_bed(const std::string& root, double g) {
+  const std::string cons = root + "/consolidate/specimen_" + g_label(g) + "g.scarp";
+  if (fs::exists(cons)) return cons;
+  const std::string gen = root + "/generate/specimen.scarp";
+  if (fs::exists(gen)) return gen;
+  throw InputError("fault: no bed in " + root + " (neither " + cons + " nor " + gen +
+                   "); run scarp generate (and scarp consolidate) first, or pass --specimen");
+}
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
+double parse_double(const std::string& s) {
+  if (s == "nan" || s == "-nan") return std::nan("");
+  return std::stod(s);
+}
+
+// The stage's progress, saved in the checkpoint in front of the World state.
+struct FaultProgress {
+  int phase = 1;          // 1: bringing the bed to N g; 2: faulting
+  double from_g = 1;      // the g-level of the bed it started from
+  std::size_t level = 0;  // phase 1: index of the g-level being settled
+  bool started = false;   // faulting has started (initial.scarp written, speed chosen)
+  long steps_settle = 0;
+  long start_step = 0;    // the step faulting started at
+  double start_time = 0;  // the world's time then
+  SpeedChoice speed;
+  std::vector<FaultCapture> captures;  // done so far
+};
+
+std::string encode_progress(const FaultProgress& p) {
+  std::ostringstream o;
+  o << "fault-progress 1\n";
+  o << "phase " << p.phase << "\nfrom_g " << num(p.from_g) << "\nstarted " << (p.started ? 1 : 0)
+    << "\nlevel " << p.level << "\nsteps_settle " << p.steps_settle
+    << "\nstart_step " << p.start_step << "\nstart_time " << num(p.start_time) << "\n";
+  o << "speed " << num(p.speed.speed_m_s) << " " << num(p.speed.inertial_number) << " "
+    << num(p.speed.mean_stress_Pa) << " " << num(p.speed.shear_rate_1_s) << " "
+    << num(p.speed.mean_diameter_m) << " " << num(p.speed.band_width_m) << " "
+    << (p.speed.automatic ? 1 : 0) << "\nlimit " << p.speed.limit << "\n";
+  for (const FaultCapture& c : p.captures) {
+    o << "capture " << num(c.target_m) << " " << num(c.throw_m) << " " << c.step << " "
+      << (c.snapshot ? 1 : 0) << " " << num(c.fx_N_per_m) << " " << num(c.fy_N_per_m) << " "
+      << c.dy_m.size();
+    for (double v : c.dy_m) o << " " << num(v);
+    o << "\n";
+  }
+  o << "end\n";
+  return o.str();
+}
+
+FaultProgress decode_progress(std::istream& in, const std::string& where) {
+  FaultProgress p;
+  std::string line;
+  auto bad = [&] { return RunError(where + ": fault checkpoint is malformed"); };
+  if (!std::getline(in, line) || line != "fault-progress 1") throw bad();
+  try {
+    while (std::getline(in, line)) {
+      if (line == "end") return p;
+      std::istringstream l(line);
+      std::string key;
+      l >> key;
+      if (key == "phase") l >> p.phase;
+      else if (key == "from_g") { std::string v; l >> v; p.from_g = parse_double(v); }
+      else if (key == "started") { int v = 0; l >> v; p.started = v != 0; }
+      else if (key == "level") l >> p.level;
+      else if (key == "steps_settle") l >> p.steps_settle;
+      else if (key == "start_step") l >> p.start_step;
+      else if (key == "start_time") { std::string v; l >> v; p.start_time = parse_double(v); }
+      else if (key == "speed") {
+        std::string a[6];
+        int automatic = 1;
+        for (auto& s : a) l >> s;
+        l >> automatic;
+        p.speed.speed_m_s = parse_double(a[0]);
+        p.speed.inertial_number = parse_double(a[1]);
+        p.speed.mean_stress_Pa = parse_double(a[2]);
+        p.speed.shear_rate_1_s = parse_double(a[3]);
+        p.speed.mean_diameter_m = parse_double(a[4]);
+        p.speed.band_width_m = parse_double(a[5]);
+        p.speed.automatic = automatic != 0;
+      } else if (key == "limit") {
+        p.speed.limit = line.size() > 6 ? line.substr(6) : "";
+      } else if (key == "capture") {
+        FaultCapture c;
+        std::string t, h, fx, fy;
+        int snap = 0;
+        std::size_t n = 0;
+        l >> t >> h >> c.step >> snap >> fx >> fy >> n;
+        c.target_m = parse_double(t);
+        c.throw_m = parse_double(h);
+        c.snapshot = snap != 0;
+        c.fx_N_per_m = parse_double(fx);
+        c.fy_N_per_m = parse_double(fy);
+        if (n > 100000000) throw bad();
+        c.dy_m.resize(n);
+        for (double& v : c.dy_m) {
+          std::string s;
+          if (!(l >> s)) throw bad();
+          v = parse_double(s);
+        }
+        p.captures.push_back(std::move(c));
+      } else {
+        throw bad();
+      }
+      if (l.fail()) throw bad();
+    }
+  } catch (const std::invalid_argument&) {
+    throw bad();
+  } catch (const std::out_of_range&) {
+    throw bad();
+  }
+  throw bad();
+}
+
+// The g-levels to settle at on the way from the bed's g-level to N (the centrifuge's steps).
+std::vector<double> ramp_levels(const ExperimentConfig& c, double from, double to) {
+  std::vector<double> r;
+  if (to > from)
+    for (double g : c.consolidation.g_levels)
+      if (g > from + 1e-9 && g < to - 1e-9) r.push_back(g);
+  r.push_back(to);
+  return r;
+}
+
+double current_throw(const World& w, double uy) {
+  double dx = 0, dy = 0;
+  w.group_displacement(kBlockGroup, dx, dy);
+  return uy >= 0 ? dy : -dy;
+}
+
+// Marker disks of the world with their initial position (matched by id).
+void write_markers(const std::string& path, const World& w0, const World& w) {
+  std::map<long, std::size_t> idx0;
+  for (std::size_t i = 0; i < w0.size(); ++i) idx0[w0.id()[i]] = i;
+  std::vector<double> id, tag, x0, y0, x, y, r;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const auto it = idx0.find(w.id()[i]);
+    if (it == idx0.end()) continue;
+    const int t = w0.tag()[it->second];
+    if (t <= 0) continue;
+    id.push_back(static_cast<double>(w.id()[i]));
+    tag.push_back(t);
+    x0.push_back(w0.x()[it->second] * 1e3);
+    y0.push_back(w0.y()[it->second] * 1e3);
+    x.push_back(w.x()[i] * 1e3);
+    y.push_back(w.y()[i] * 1e3);
+    r.push_back(w.radius()[i] * 1e3);
+  }
+  write_csv(path, {"id", "marker_layer", "x0_mm", "y0_mm", "x_mm", "y_mm", "r_mm"},
+            {id, tag, x0, y0, x, y, r});
+}
+
+void write_done(const std::string& path, const FaultResult& r) {
+  std::ostringstream o;
+  o << kv_line("format", 1L) << kv_line("g_level", r.g_level) << kv_line("bed", r.bed)
+    << kv_line("dip_deg", r.dip_deg) << kv_line("sense", r.sense)
+    << kv_line("final_throw_m", r.final_throw_m) << kv_line("block_dx_m", r.block_dx_m)
+    << kv_line("block_dy_m", r.block_dy_m) << kv_line("disks", r.disks)
+    << kv_line("steps_settle", r.steps_settle) << kv_line("steps_fault", r.steps_fault)
+    << kv_line("start_step", r.start_step) << kv_line("end_step", r.end_step)
+    << kv_line("simulated_time_s", r.simulated_time_s) << kv_line("seconds", r.seconds)
+    << kv_line("check_every", r.check_every)
+    << kv_line("state_hash", std::to_string(r.state_hash))
+    << kv_line("speed_m_s", r.speed.speed_m_s)
+    << kv_line("inertial_number", r.speed.inertial_number)
+    << kv_line("mean_stress_Pa", r.speed.mean_stress_Pa)
+    << kv_line("shear_rate_1_s", r.speed.shear_rate_1_s)
+    << kv_line("mean_diameter_m", r.speed.mean_diameter_m)
+    << kv_line("band_width_m", r.speed.band_width_m)
+    << kv_line("speed_automatic", static_cast<long>(r.speed.automatic ? 1 : 0))
+    << kv_line("speed_limit", r.speed.limit) << kv_line("captures", static_cast<long>(r.captures.size()));
+  write_file_atomic(path, o.str());
+}
+
+void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
+  Json j = Json::object();
+  j.set("stage", "fault");
+  j.set("g_level", r.g_level);
+  j.set("bed", r.bed);
+  j.set("dip_deg", r.dip_deg);
+  j.set("sense", r.sense);
+  j.set("target_throw_mm", c.fault.throw_m * 1e3);
+  j.set("final_throw_mm", r.final_throw_m * 1e3);
+  j.set("final_throw_ratio_percent", 100.0 * r.final_throw_m / c.specimen.height_m);
+  j["block_displacement_mm"].set("x", r.block_dx_m * 1e3).set("y", r.block_dy_m * 1e3);
+  Json& sp = j["speed"];
+  sp.set("speed_m_s", r.speed.speed_m_s);
+  sp.set("automatic", r.speed.automatic);
+  sp.set("limited_by", r.speed.limit);
+  sp.set("inertial_number", r.speed.inertial_number);
+  sp.set("max_inertial_number", c.fault.max_inertial_number);
+  sp.set("mean_stress_mid_depth_kPa", r.speed.mean_stress_Pa * 1e-3);
+  sp.set("shear_rate_1_s", r.speed.shear_rate_1_s);
+  sp.set("mean_diameter_mm", r.speed.mean_diameter_m * 1e3);
+  sp.set("band_width_mm", r.speed.band_width_m * 1e3);
+  j.set("disks", r.disks);
+  j.set("steps_settle", r.steps_settle);
+  j.set("steps_fault", r.steps_fault);
+  j.set("start_step", r.start_step);
+  j.set("end_step", r.end_step);
+  j.set("check_every_steps", r.check_every);
+  j.set("simulated_time_s", r.simulated_time_s);
+  j.set("wall_time_s", r.seconds);
+  j.set("threads", c.threads);
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
+  j.set("state_hash", std::string(hash));
+  Json& pr = j["prototype"];
+  pr.set("height_m", c.specimen.height_m * r.g_level);
+  pr.set("final_throw_m", r.final_throw_m * r.g_level);
+  Json caps = Json::array();
+  for (const FaultCapture& k : r.captures) {
+    Json e = Json::object();
+    e.set("throw_mm", k.throw_m * 1e3);
+    e.set("target_mm", k.target_m * 1e3);
+    e.set("step", k.step);
+    e.set("snapshot", k.snapshot);
+    e.set("fx_N_per_m", k.fx_N_per_m);
+    e.set("fy_N_per_m", k.fy_N_per_m);
+    caps.push(std::move(e));
+  }
+  j.set("captures", std::move(caps));
+  Json& f = j["files"];
+  f.set("profiles", "profiles.csv");
+  f.set("reaction", "reaction.csv");
+  f.set("initial", "initial.scarp");
+  f.set("specimen", "specimen.scarp");
+  f.set("particles", "particles.pvd");
+  write_json(r.dir + "/summary.json", j);
+}
+
+}  // namespace
+
+bool fault_finished(const std::string& dir) {
+  return fs::exists(dir + "/fault.done") && fs::exists(dir + "/specimen.scarp") &&
+         fs::exists(dir + "/profiles.csv");
+}
+
+FaultResult read_fault_result(const std::string& dir) {
+  const std::string path = dir + "/fault.done";
+  if (!fs::exists(path)) throw InputError(dir + ": no finished fault run (no fault.done)");
+  std::istringstream in(read_file(path));
+  std::map<std::string, std::string> kv;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  FaultResult r;
+  r.dir = dir;
+  r.skipped = true;
+  auto d = [&](const char* k) {
+    const auto it = kv.find(k);
+    if (it == kv.end()) throw InputError(path + ": missing '" + std::string(k) + "'");
+    try {
+      return parse_double(it->second);
+    } catch (const std::exception&) {
+      throw InputError(path + ": malformed value of '" + std::string(k) + "'");
+    }
+  };
+  auto s = [&](const char* k) {
+    const auto it = kv.find(k);
+    return it == kv.end() ? std::string() : it->second;
+  };
+  r.g_level = d("g_level");
+  r.bed = s("bed");
+  r.dip_deg = d("dip_deg");
+  r.sense = s("sense");
+  r.final_throw_m = d("final_throw_m");
+  r.block_dx_m = d("block_dx_m");
+  r.block_dy_m = d("block_dy_m");
+  r.disks = static_cast<long>(d("disks"));
+  r.steps_settle = static_cast<long>(d("steps_settle"));
+  r.steps_fault = static_cast<long>(d("steps_fault"));
+  r.start_step = static_cast<long>(d("start_step"));
+  r.end_step = static_cast<long>(d("end_step"));
+  r.simulated_time_s = d("simulated_time_s");
+  r.seconds = d("seconds");
+  r.check_every = static_cast<long>(d("check_every"));
+  r.state_hash = std::stoull(s("state_hash").empty() ? "0" : s("state_hash"));
+  r.speed.speed_m_s = d("speed_m_s");
+  r.speed.inertial_number = d("inertial_number");
+  r.speed.mean_stress_Pa = d("mean_stress_Pa");
+  r.speed.shear_rate_1_s = d("shear_rate_1_s");
+  r.speed.mean_diameter_m = d("mean_diameter_m");
+  r.speed.band_width_m = d("band_width_m");
+  r.speed.automatic = d("speed_automatic") != 0;
+  r.speed.limit = s("speed_limit");
+  return r;
+}
+
+FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const StageContext& ctx) {
+  const double t0 = now_s();
+  fs::create_directories(ctx.dir);
+  const double N = o.g_level;
+  const std::string stage = fault_dir_name(N);
+  if (fault_finished(ctx.dir) && o.specimen.empty()) {
+    FaultResult r = read_fault_result(ctx.dir);
+    ctx.event(stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
+    return r;
+  }
+  const DepthStiffness law = depth_stiffness_from(c.contact);
+  double ux = 0, uy = 0;
+  block_direction(c.fault.dip_deg, c.fault.sense, ux, uy);
+  const std::vector<CapturePlan> plan = capture_plan(c.fault);
+  const std::vector<double> scan_x =
+      analysis::uniform_samples(c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
+  const std::string fp = fingerprint(c);
+
+  FaultResult r;
+  r.g_level = N;
+  r.dir = ctx.dir;
+  r.dip_deg = c.fault.dip_deg;
+  r.sense = c.fault.sense;
+  r.scan_x_m = scan_x;
+  r.bed = o.specimen.empty() ? find_fault_bed(c.output.dir, N) : o.specimen;
+
+  Checkpointer ckpt(ctx, "fault", "fault");
+  World w;
+  FaultProgress p;
+  if (auto payload = ckpt.load()) {
+    std::istringstream in(*payload);
+    p = decode_progress(in, ctx.dir);
+    try {
+      w.load_state(in);
+    } catch (const std::exception& e) {
+      throw RunError(ctx.dir + ": fault checkpoint: " + e.what());
+    }
+    r.resumed = true;
+    ctx.event(stage, "resumed at step " + std::to_string(w.step_count()) + ", phase " +
+                         std::to_string(p.phase) + ", " + std::to_string(p.captures.size()) +
+                         " captures done");
+  } else {
+    SpecimenInfo info;
+    w = load_specimen(r.bed, &info);
+    ctx.event(stage, "bed " + r.bed + " (" + std::to_string(w.size()) + " disks, at " +
+                         g_label(info.g_level) + " g)");
+    p.from_g = info.g_level;
+    p.phase = std::fabs(info.g_level - N) <= 1e-9 ? 2 : 1;
+  }
+  w.set_threads(c.threads);
+  r.disks = static_cast<long>(w.size());
+
+  // checks at absolute multiples of this many steps
+  long check_every = o.check_every > 0 ? o.check_every : 200;
+  if (o.check_every <= 0 && c.contact.stiffness_refresh_s > 0) {
+    World probe = w;
+    check_every = std::max(1L, std::lround(c.contact.stiffness_refresh_s / probe.dt()));
+  }
+  r.check_every = check_every;
+
+  const double slip = c.fault.throw_m / std::fabs(uy);
+  GuardLimits guards;
+  guards.x_min = c.specimen.box_left_m - slip;
+  guards.x_max = c.specimen.box_right_m + slip;
+  guards.y_min = -slip;
+  double wall_top = 0;
+  for (const Wall& wl : w.walls()) wall_top = std::max({wall_top, wl.ay, wl.by});
+  guards.y_max = wall_top + slip;
+  guards.margin_m = 0.01;
+
+  auto payload_of = [&] {
+    std::ostringstream out;
+    out << encode_progress(p);
+    w.save_state(out);
+    return out.str();
+  };
+
+  // ----- phase 1: the bed to N g -----
+  if (p.phase == 1) {
+    const std::vector<double> levels = ramp_levels(c, p.from_g, N);
+    SettleOptions so;
+    so.ratio_target = c.specimen.settle_ratio;
+    so.max_steps = c.specimen.settle_max_steps;
+    so.check_every = check_every;
+    so.stiffness = &law;
+    so.guards = guards;
+    for (; p.level < levels.size(); ++p.level) {
+      const double g = levels[p.level];
+      if (w.settings().g_level != g) {
+        w.set_g_level(g);
+        apply_depth_stiffness(w, law);
+      }
+      so.stage = stage + ": settling at " + g_label(g) + " g";
+      if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+      const SettleResult sr = settle(w, so, ctx, [&](long step) {
+        ckpt.maybe(payload_of, step);
+      });
+      p.steps_settle += sr.steps;
+      if (ctx.progress) ctx.progress->end();
+      ctx.event(stage, "settled at " + g_label(g) + " g in " + std::to_string(sr.steps) +
+                           " steps (ratio " + num(sr.ratio) + ")");
+    }
+    p.phase = 2;
+  }
+
+  // ----- phase 2: faulting -----
+  if (!p.started) {
+    // the start of faulting: save the bed at N g, choose the speed
+    if (w.settings().g_level != N) {  // a bed recorded at N g whose world says otherwise
+      w.set_g_level(N);
+      apply_depth_stiffness(w, law);
+    }
+    SpecimenInfo info;
+    info.stage = stage + "-initial";
+    info.fingerprint = fp;
+    info.g_level = N;
+    info.height_m = c.specimen.height_m;
+    info.box_left_m = c.specimen.box_left_m;
+    info.box_right_m = c.specimen.box_right_m;
+    info.surface_m = mean_surface_m(
+        w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
+                          c.consolidation.central_fraction));
+    info.seed = c.specimen.seed;
+    save_specimen(ctx.dir + "/initial.scarp", w, info);
+    write_markers(ctx.dir + "/markers_0mm.csv", w, w);
+    if (c.output.vtk) write_particles(ctx.dir + "/particles_0mm", w);
+    p.speed = choose_fault_speed(c, w, N);
+    p.start_step = w.step_count();
+    p.start_time = w.time();
+    p.started = true;
+    char msg[512];
+    std::snprintf(msg, sizeof msg,
+                  "%s speed %.4g m/s (%s), inertial number %.3g (limit %.3g; p = %.4g kPa at "
+                  "mid-depth, shear rate %.4g 1/s over a %.3g mm band)",
+                  p.speed.automatic ? "automatic" : "configured", p.speed.speed_m_s,
+                  p.speed.limit.c_str(), p.speed.inertial_number, c.fault.max_inertial_number,
+                  p.speed.mean_stress_Pa * 1e-3, p.speed.shear_rate_1_s,
+                  p.speed.band_width_m * 1e3);
+    ctx.event(stage, msg);
+    if (!p.speed.automatic && p.speed.inertial_number > c.fault.max_inertial_number && ctx.log)
+      ctx.log->warning(stage, "the configured speed gives an inertial number above "
+                              "fault.max_inertial_number: the result may depend on the speed");
+    ckpt.maybe(payload_of, w.step_count(), true);
+  }
+  r.speed = p.speed;
+  r.steps_settle = p.steps_settle;
+  r.start_step = p.start_step;
+
+  const World w0 = load_specimen(ctx.dir + "/initial.scarp");
+  const analysis::SurfaceScan s0 = analysis::scan_surface(w0.x(), w0.y(), w0.radius(), scan_x);
+
+  const double v = p.speed.speed_m_s;
+  w.set_group_velocity(kBlockGroup, v * ux, v * uy);
+  const double rate = v * std::fabs(uy);  // throw per second
+  GuardHistory hist;
+  const std::string pstage = stage + ": faulting at " + g_label(N) + " g";
+  if (ctx.progress)
+    ctx.progress->begin(pstage, w.step_count(), current_throw(w, uy) / c.fault.throw_m);
+
+  auto capture = [&](std::size_t k) {
+    FaultCapture cap;
+    cap.target_m = plan[k].throw_m;
+    cap.throw_m = current_throw(w, uy);
+    cap.step = w.step_count();
+    cap.snapshot = plan[k].snapshot;
+    w.group_reaction(kBlockGroup, cap.fx_N_per_m, cap.fy_N_per_m);
+    const analysis::SurfaceScan s = analysis::scan_surface(w.x(), w.y(), w.radius(), scan_x);
+    cap.dy_m = analysis::surface_change(s, s0);
+    const std::string lab = throw_label(cap.target_m);
+    write_markers(ctx.dir + "/markers_" + lab + ".csv", w0, w);
+    if (cap.snapshot && c.output.vtk) write_particles(ctx.dir + "/particles_" + lab, w);
+    p.captures.push_back(std::move(cap));
+  };
+
+  for (;;) {
+    while (p.captures.size() < plan.size() &&
+           current_throw(w, uy) >= plan[p.captures.size()].throw_m - 1e-12)
+      capture(p.captures.size());
+    if (p.captures.size() == plan.size()) break;
+    const long s = w.step_count();
+    const long boundary = (s / check_every + 1) * check_every;
+    const double remaining = plan[p.captures.size()].throw_m - current_throw(w, uy);
+    const double per_step = rate * w.dt();
+    long need = static_cast<long>(std::ceil(remaining / per_step));
+    need = std::max(1L, need);
+    w.step(std::min(boundary - s, need));
+    if (w.step_count() == boundary) {
+      check_world(w, guards, stage, &hist);
+      apply_depth_stiffness(w, law);
+      const double h = current_throw(w, uy);
+      if (ctx.progress) ctx.progress->throw_m(w.step_count(), h, c.fault.throw_m, c.specimen.height_m);
+      while (p.captures.size() < plan.size() &&
+             h >= plan[p.captures.size()].throw_m - 1e-12)
+        capture(p.captures.size());
+      if (p.captures.size() == plan.size()) break;
+      ckpt.maybe(payload_of, w.step_count());
+    }
+  }
+  w.set_group_velocity(kBlockGroup, 0.0, 0.0);
+  if (ctx.progress) ctx.progress->end();
+
+  // ----- outputs -----
+  r.captures = p.captures;
+  r.final_throw_m = current_throw(w, uy);
+  w.group_displacement(kBlockGroup, r.block_dx_m, r.block_dy_m);
+  r.end_step = w.step_count();
+  r.steps_fault = r.end_step - r.start_step;
+  r.simulated_time_s = w.time() - p.start_time;
+  r.state_hash = w.state_hash();
+
+  {  // profiles.csv: rows where every capture has a value (no gap)
+    std::vector<std::string> cols = {"x_mm"};
+    std::vector<std::vector<double>> data(1 + r.captures.size());
+    for (const FaultCapture& k : r.captures) cols.push_back("dy_mm_at_" + throw_label(k.target_m));
+    for (std::size_t i = 0; i < scan_x.size(); ++i) {
+      bool ok = true;
+      for (const FaultCapture& k : r.captures) ok = ok && std::isfinite(k.dy_m[i]);
+      if (!ok) continue;
+      data[0].push_back(scan_x[i] * 1e3);
+      for (std::size_t k = 0; k < r.captures.size(); ++k)
+        data[k + 1].push_back(r.captures[k].dy_m[i] * 1e3);
+    }
+    write_csv(ctx.dir + "/profiles.csv", cols, data);
+  }
+  {
+    std::vector<double> t, fx, fy;
+    for (const FaultCapture& k : r.captures) {
+      t.push_back(k.throw_m * 1e3);
+      fx.push_back(k.fx_N_per_m);
+      fy.push_back(k.fy_N_per_m);
+    }
+    write_csv(ctx.dir + "/reaction.csv", {"throw_mm", "fx_N_per_m", "fy_N_per_m"}, {t, fx, fy});
+  }
+  if (c.output.vtk) {
+    std::vector<PvdEntry> e = {{0.0, "particles_0mm.vtp", 0}, {0.0, "particles_0mm_walls.vtp", 1}};
+    for (const FaultCapture& k : r.captures)
+      if (k.snapshot) {
+        const std::string lab = throw_label(k.target_m);
+        e.push_back({k.throw_m * 1e3, "particles_" + lab + ".vtp", 0});
+        e.push_back({k.throw_m * 1e3, "particles_" + lab + "_walls.vtp", 1});
+      }
+    write_pvd(ctx.dir + "/particles.pvd", e);
+  }
+  SpecimenInfo info;
+  info.stage = stage;
+  info.fingerprint = fp;
+  info.g_level = N;
+  info.height_m = c.specimen.height_m;
+  info.box_left_m = c.specimen.box_left_m;
+  info.box_right_m = c.specimen.box_right_m;
+  info.surface_m = mean_surface_m(
+      w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
+                        c.consolidation.central_fraction));
+  info.seed = c.specimen.seed;
+  save_specimen(ctx.dir + "/specimen.scarp", w, info);
+  r.seconds = now_s() - t0;
+  write_fault_summary(c, r);
+  write_done(ctx.dir + "/fault.done", r);
+  ckpt.remove();
+  char msg[256];
+  std::snprintf(msg, sizeof msg, "done: throw %.3f mm in %ld steps (%.4g s simulated), %zu captures",
+                r.final_throw_m * 1e3, r.steps_fault, r.simulated_time_s, r.captures.size());
+  ctx.event(stage, msg);
+  return r;
+}
+
+}  // namespace scarp

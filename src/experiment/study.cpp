@@ -1,0 +1,393 @@
+#include "experiment/study.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "config/experiment_toml.h"
+#include "engine/errors.h"
+#include "engine/world.h"
+#include "experiment/bed_measure.h"
+#include "experiment/calibrate.h"
+#include "experiment/consolidate.h"
+#include "experiment/specimen.h"
+#include "io/atomic_file.h"
+#include "io/progress.h"
+#include "output/report.h"
+
+namespace scarp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+StageContext sub_context(const StageContext& base, const std::string& sub) {
+  StageContext c = base;
+  c.dir = base.dir + "/" + sub;
+  fs::create_directories(c.dir);
+  return c;
+}
+
+}  // namespace
+
+bool generate_finished(const std::string& dir) {
+  return fs::exists(dir + "/specimen.scarp") && fs::exists(dir + "/summary.json");
+}
+
+bool consolidate_finished(const std::string& dir) {
+  return fs::exists(dir + "/summary.json") && fs::exists(dir + "/consolidation.csv") &&
+         !fs::exists(dir + "/consolidate.ckpt");
+}
+
+GenerateResult read_generate_result(const ExperimentConfig& c, const std::string& dir) {
+  GenerateResult r;
+  r.specimen_path = dir + "/specimen.scarp";
+  const World w = load_specimen(r.specimen_path);
+  const BedMeasure bm = measure_bed(
+      w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
+                        c.consolidation.central_fraction));
+  r.disks = bm.disks;
+  r.solid_fraction = bm.solid_fraction;
+  r.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
+  r.height_m = bm.surface_m;
+  r.coordination = bm.coordination;
+  r.steps = w.step_count();
+  return r;
+}
+
+StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
+  const double t0 = now_s();
+  StudyResult r;
+  const std::size_t nstages =
+      2 + (c.calibration.enabled ? 1 : 0) + c.fault.g_levels.size() + 1;
+  std::size_t stage_no = 0;
+  auto announce = [&](const std::string& what) {
+    ++stage_no;
+    base.event("run", "stage " + std::to_string(stage_no) + "/" + std::to_string(nstages) + ": " + what);
+  };
+
+  // 1. the bed
+  const std::string gdir = base.dir + "/generate";
+  if (generate_finished(gdir)) {
+    announce("generate (finished before: reusing " + gdir + "/specimen.scarp)");
+    r.generate = read_generate_result(c, gdir);
+    r.generate_reused = true;
+  } else {
+    announce("generate");
+    r.generate = run_generate(c, sub_context(base, "generate"));
+  }
+
+  // 2. self-weight consolidation through consolidation.g_levels (a bed saved at each level)
+  const std::string cdir = base.dir + "/consolidate";
+  if (consolidate_finished(cdir)) {
+    announce("consolidate (finished before)");
+    r.consolidate_reused = true;
+  } else {
+    announce("consolidate");
+    r.consolidate = run_consolidate(c, sub_context(base, "consolidate"));
+    r.consolidate_ran = true;
+  }
+
+  // 3. the stiffness calibration, when asked for
+  if (c.calibration.enabled) {
+    const std::string kdir = base.dir + "/calibrate";
+    if (fs::exists(kdir + "/summary.json") && !fs::exists(kdir + "/calibrate.ckpt")) {
+      announce("calibrate (finished before)");
+    } else {
+      announce("calibrate");
+      r.calibrate = run_calibrate(c, sub_context(base, "calibrate"));
+      r.calibrate_ran = true;
+    }
+  }
+
+  // 4. faulting at each g-level, from the consolidated bed at that level (or, for a g-level
+  // the consolidation did not visit, the 1 g bed brought to N g by the fault stage)
+  std::vector<double> gs = c.fault.g_levels;
+  for (double g : gs) {
+    const std::string sub = fault_dir_name(g);
+    const std::string dir = base.dir + "/" + sub;
+    if (fault_finished(dir)) {
+      announce(sub + " (finished before)");
+      r.faults.push_back(read_fault_result(dir));
+      continue;
+    }
+    announce(sub + ": faulting at " + g_label(g) + " g");
+    FaultOptions fo;
+    fo.g_level = g;
+    r.faults.push_back(run_fault(c, fo, sub_context(base, sub)));
+  }
+
+  // 5. analysis and report
+  announce("analyze and report");
+  r.analysis = analyze_study(c, sub_context(base, "analyze"));
+  r.seconds = now_s() - t0;
+  r.report_path = write_study_report(c, r);
+  base.event("run", "report: " + r.report_path);
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// the report
+
+namespace {
+
+void embed(HtmlReport& rep, const std::string& stem, const std::string& caption, bool png) {
+  if (png) {
+    if (fs::exists(stem + ".png")) rep.png(read_file(stem + ".png"), caption);
+  } else if (fs::exists(stem + ".svg")) {
+    rep.svg(read_file(stem + ".svg"), caption);
+  } else if (fs::exists(stem + ".png")) {
+    rep.png(read_file(stem + ".png"), caption);
+  }
+}
+
+std::string yesno(bool b) { return b ? "agrees" : "departs"; }
+
+}  // namespace
+
+std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) {
+  const std::string root = c.output.dir;
+  HtmlReport rep("scarp: " + c.name + " - " + c.fault.sense + " fault (dip " +
+                 format_number(c.fault.dip_deg) + "°) through " +
+                 format_number(c.specimen.height_m * 1e3) + " mm of sand");
+  const StudyAnalysis& S = r.analysis;
+
+  rep.section("Overview");
+  rep.paragraph(
+      "A 2D discrete-element reproduction of Chang et al., \"Use of centrifuge experiments and "
+      "discrete element analysis to model the reverse fault slip\": a bed of disks is generated "
+      "by layered pluviation, brought to each centrifuge acceleration, and faulted by moving the "
+      "hanging-wall block (walls 1, 4, 5) along the fault plane to the vertical throw. Lengths are "
+      "at model scale (mm) unless marked prototype (x N, m). x = 0 at the fault tip, hanging wall "
+      "at x < 0, y up from the base of the sand.");
+  std::vector<std::pair<std::string, Cell>> kv = {
+      {"experiment", c.name},
+      {"fault dip (°)", c.fault.dip_deg},
+      {"sense", c.fault.sense},
+      {"bed height H (mm)", c.specimen.height_m * 1e3},
+      {"box (mm)", format_number(c.specimen.box_left_m * 1e3) + " .. " +
+                       format_number(c.specimen.box_right_m * 1e3)},
+      {"vertical throw (mm)", c.fault.throw_m * 1e3},
+      {"g-levels", [&] {
+         std::string s;
+         for (double g : c.fault.g_levels) s += (s.empty() ? "" : ", ") + g_label(g) + " g";
+         return s;
+       }()},
+      {"Kn0 (N/m), m (Eq. 13)", format_number(c.contact.kn0_N_m) + ", " +
+                                    format_number(c.contact.stiffness_exponent)},
+      {"disk-disk friction", c.contact.friction},
+      {"threads", c.threads},
+      {"wall time of this run (s)", r.seconds},
+  };
+  rep.key_values(kv, "The experiment");
+
+  // ----- specimen -----
+  rep.section("Specimen");
+  {
+    Comparison cmp;
+    cmp.caption = "The generated bed against the paper's (Sec. 3.2, MODEL.md section 4)";
+    cmp.rows.push_back({.quantity = "disks", .unit = "",
+                        .simulated = static_cast<double>(r.generate.disks), .reference = 28759,
+                        .note = "scales with the box width and the disk sizes"});
+    cmp.rows.push_back({.quantity = "solid fraction", .unit = "",
+                        .simulated = r.generate.solid_fraction, .reference = 0.846,
+                        .tolerance = 0.02});
+    cmp.rows.push_back({.quantity = "unit weight at 1 g", .unit = "kN/m³",
+                        .simulated = r.generate.unit_weight_kN_m3, .reference = 15.35,
+                        .rel_tolerance = 3});
+    cmp.rows.push_back({.quantity = "bed height", .unit = "mm",
+                        .simulated = r.generate.height_m * 1e3,
+                        .reference = c.specimen.height_m * 1e3, .tolerance = 3});
+    rep.comparison(cmp);
+    embed(rep, root + "/generate/bed", "The generated bed, coloured by marker layer", true);
+  }
+
+  // ----- consolidation / calibration (other stages' figures, when present) -----
+  rep.section("Consolidation and calibration");
+  if (r.consolidate_ran && !r.consolidate.levels.empty()) {
+    Table t;
+    t.caption = "Self-weight consolidation: surface settlement relative to the first level, "
+                "simulated and Eq. 2 (M = B sigma^m, the centrifuge's fit)";
+    t.header = {"g-level (g)", "settlement (mm)", "Eq. 2 (mm)", "sigma mid-depth (kPa)", "K0",
+                "steps"};
+    for (const LevelResult& L : r.consolidate.levels)
+      t.add_row({L.g_level, L.settlement_m * 1e3, L.measured_m * 1e3, L.sigma_mid_kPa, L.K0,
+                 L.steps});
+    rep.table(t);
+  }
+  {
+    bool any = false;
+    for (const char* f : {"consolidate/settlement", "consolidate/modulus", "consolidate/stress_profile",
+                          "calibrate/settlement_kn0", "calibrate/settlement_m",
+                          "calibrate/measured_fit"}) {
+      const std::string stem = root + "/" + f;
+      if (fs::exists(stem + ".svg") || fs::exists(stem + ".png")) {
+        embed(rep, stem, f, false);
+        any = true;
+      }
+    }
+    if (!any)
+      rep.paragraph(
+          "No consolidation figures in this folder: each fault stage brought the 1 g bed to its "
+          "g-level itself (the g-level raised through consolidation.g_levels, each level settled "
+          "to the unbalanced-force ratio " + format_number(c.specimen.settle_ratio) +
+          ", the Eq. 13 stiffness refreshed).");
+  }
+
+  // ----- faulting -----
+  rep.section("Faulting");
+  {
+    Table t;
+    t.caption = "Fault runs: block speed (automatic: the largest whose inertial number stays "
+                "below fault.max_inertial_number), steps and time";
+    t.header = {"g-level (g)", "bed", "speed (m/s)", "speed set by", "inertial number",
+                "p mid-depth (kPa)", "steps to N g", "fault steps", "simulated (s)",
+                "throw reached (mm)", "wall time (s)"};
+    for (const FaultResult& f : r.faults)
+      t.add_row({f.g_level, fs::path(f.bed).filename().string(), f.speed.speed_m_s,
+                 f.speed.limit, f.speed.inertial_number, f.speed.mean_stress_Pa * 1e-3,
+                 f.steps_settle, f.steps_fault, f.simulated_time_s, f.final_throw_m * 1e3,
+                 f.seconds});
+    rep.table(t);
+  }
+  for (const RunAnalysis& a : S.runs) {
+    const std::string g = g_label(a.g_level);
+    const std::string d = a.dir + "/";
+    rep.section(g + " g", 3);
+    embed(rep, d + "analysis/fig8_profiles", "Surface deformation profiles dy(x) at every capture, " + g + " g (cf. Fig. 8)", false);
+    embed(rep, d + "analysis/fig17_profiles_snapshots", "Surface profiles at the snapshot throws, measured dashed where given (cf. Fig. 17)", false);
+    embed(rep, d + "analysis/fig19_markers_zone", "Marker layers after faulting with the distortion-zone bounds (cf. Figs. 18, 19)", true);
+    embed(rep, d + "analysis/bed_layers", "Faulted bed coloured by marker layer", true);
+    embed(rep, d + "analysis/bed_shear_strain", "Shear strain since the start of faulting (Falk-Langer)", true);
+    embed(rep, d + "analysis/bed_rotation", "Disk rotation since the start of faulting", true);
+    embed(rep, d + "analysis/surface_metrics", "Surface deformation zone and uplift vs throw", false);
+    embed(rep, d + "analysis/reaction", "Force of the sand on the block vs throw", false);
+    const double N = a.g_level;
+    Table z;
+    z.caption = "Distortion zone at each marker layer, " + g + " g (model mm; prototype m = x " + g + ")";
+    z.header = {"layer", "elevation (mm)", "upper x (mm)", "lower x (mm)", "width (mm)",
+                "centre x (mm)", "band width (mm)", "width, prototype (m)",
+                "centre x, prototype (m)"};
+    for (const analysis::ZoneLevel& l : a.zone.levels)
+      z.add_row({l.tag, l.elevation_m * 1e3, l.upper_x_m * 1e3, l.lower_x_m * 1e3,
+                 l.width_m * 1e3, l.centre_x_m * 1e3, l.band_width_m * 1e3, l.width_m * N,
+                 l.centre_x_m * N});
+    rep.table(z);
+    const analysis::SurfaceMetrics& m = a.final_metrics;
+    rep.key_values(
+        {{"final throw (mm) / prototype (m)", format_number(a.final_throw_m * 1e3) + " / " + format_number(a.final_throw_m * N)},
+         {"deformation begins at x (mm)", m.zone_start_x_m * 1e3},
+         {"footwall edge of the zone x (mm)", m.zone_end_x_m * 1e3},
+         {"surface zone width (mm) / prototype (m)", format_number(m.zone_width_m * 1e3) + " / " + format_number(m.zone_width_m * N)},
+         {"uplift plateau (mm)", m.plateau_uplift_m * 1e3},
+         {"scarp at x (mm)", m.scarp_x_m * 1e3},
+         {"max surface slope (°)", m.max_slope_deg},
+         {"angular distortion", m.angular_distortion},
+         {"max horizontal extension / shortening", format_number(a.max_extension) + " / " + format_number(a.max_shortening)},
+         {"mean band width (mm) / prototype (m)", format_number(a.zone.mean_band_width_m * 1e3) + " / " + format_number(a.zone.mean_band_width_m * N)},
+         {"near-surface dip of the rupture (°)", a.zone.near_surface_dip_deg},
+         {"rupture reaches the surface at throw (mm)", a.outcrop.throw_m * 1e3},
+         {"max shear strain", a.max_shear_strain}},
+        "Headline results at " + g + " g");
+    if (!a.measured.empty()) {
+      Table mt;
+      mt.caption = "Simulated vs measured surface profiles, " + g + " g";
+      mt.header = {"throw (mm)", "RMS difference (mm)", "max |difference| (mm)", "points"};
+      for (const MeasuredComparison& mc : a.measured)
+        mt.add_row({mc.throw_m * 1e3, mc.rms_m * 1e3, mc.max_abs_m * 1e3, static_cast<long>(mc.points)});
+      rep.table(mt);
+    }
+  }
+
+  // ----- between g-levels -----
+  if (S.runs.size() >= 2) {
+    rep.section("The g-levels compared");
+    for (const std::string& f : S.figures) embed(rep, root + "/" + f, f, false);
+    Table t;
+    t.caption = "Headline results by g-level";
+    t.header = {"g-level (g)", "deformation begins x (mm)", "max slope (°)",
+                "mean band width (mm)", "band width, prototype (m)", "near-surface dip (°)",
+                "outcrop throw (mm)"};
+    for (const RunAnalysis& a : S.runs)
+      t.add_row({a.g_level, a.final_metrics.zone_start_x_m * 1e3, a.final_metrics.max_slope_deg,
+                 a.zone.mean_band_width_m * 1e3, a.zone.mean_band_width_m * a.g_level,
+                 a.zone.near_surface_dip_deg, a.outcrop.throw_m * 1e3});
+    rep.table(t);
+  }
+
+  // ----- against the paper -----
+  rep.section("Against the paper");
+  rep.paragraph(
+      "The paper's figures are not available; these are the results its text states (MODEL.md "
+      "section 9), beside the simulated ones.");
+  {
+    Comparison cmp;
+    cmp.caption = "Quantities the paper states";
+    for (const RunAnalysis& a : S.runs) {
+      const std::string g = g_label(a.g_level);
+      cmp.rows.push_back({.quantity = "surface deformation begins, " + g + " g", .unit = "mm",
+                          .simulated = a.final_metrics.zone_start_x_m * 1e3, .reference = -60,
+                          .tolerance = 15,
+                          .note = "the paper: about x = -60 mm (80gRtest23)"});
+      cmp.rows.push_back({.quantity = "near-surface dip of the rupture, " + g + " g", .unit = "°",
+                          .simulated = a.zone.near_surface_dip_deg, .reference = c.fault.dip_deg,
+                          .note = "the paper: starts along the dip, curves out over the footwall "
+                                  "(below the dip)"});
+    }
+    rep.comparison(cmp);
+  }
+  std::vector<std::string> b;
+  for (const RunAnalysis& a : S.runs) {
+    const std::string g = g_label(a.g_level);
+    b.push_back("Uplift starts about x = -60 mm (" + g + " g): simulated " +
+                format_number(a.final_metrics.zone_start_x_m * 1e3, 3) + " mm - " +
+                yesno(std::fabs(a.final_metrics.zone_start_x_m * 1e3 + 60) <= 15) + ".");
+    bool grows = true;
+    for (std::size_t k = 1; k < a.metrics.size(); ++k)
+      grows = grows && !(a.metrics[k].plateau_uplift_m < a.metrics[k - 1].plateau_uplift_m - 1e-4);
+    b.push_back("Uplift grows with the throw (" + g + " g): " + yesno(grows) + ".");
+    b.push_back("The rupture curves out over the footwall (" + g + " g): near-surface dip " +
+                format_number(a.zone.near_surface_dip_deg, 3) + "° vs the fault's " +
+                format_number(c.fault.dip_deg, 3) + "° - " + yesno(a.curves_over_footwall) + ".");
+  }
+  if (S.runs.size() >= 2) {
+    std::string order;
+    for (const RunAnalysis& a : S.runs)
+      order += (order.empty() ? "" : ", ") + g_label(a.g_level) + " g: " +
+               format_number(a.zone.mean_band_width_m * 1e3, 3) + " mm";
+    b.push_back("The shear band is widest at the lowest g-level (1 g in the paper): " +
+                yesno(S.widest_band_at_lowest_g) + " (" + order + ").");
+    b.push_back("The shear band is narrowest at the highest g-level (80 g in the paper): " +
+                yesno(S.narrowest_band_at_highest_g) + ".");
+    b.push_back("Steeper surface slopes at the lowest g-level: " +
+                yesno(S.steepest_slope_at_lowest_g) + ".");
+  } else {
+    b.push_back("The trends between g-levels (1 g widest band and steepest slopes, 80 g "
+                "narrowest band) need runs at several g-levels: this study has " +
+                std::to_string(S.runs.size()) + ".");
+  }
+  b.push_back("The paper's DEM band was about 20 mm wider (1.6 m prototype at 80 g) and 15 mm "
+              "(1.2 m) toward the footwall compared with the centrifuge's; the centrifuge bands are "
+              "only in the paper's figures, so that offset cannot be checked here. With measured "
+              "profiles (output.measured_profiles_csv) the surface profiles are compared above.");
+  b.push_back("At 1 g the paper's DEM missed the centrifuge (capillary forces, which the DEM "
+              "does not model): a 1 g run is not expected to match a 1 g test.");
+  b.push_back("The paper's disks are 20 times the sand's size, which widens the band; a run with "
+              "larger disks (a reduced example) widens it further.");
+  rep.bullets(b);
+
+  rep.section("Configuration");
+  rep.preformatted(dump_experiment(c));
+  rep.footer("scarp " SCARP_VERSION ", fingerprint " + fingerprint(c));
+  const std::string path = root + "/report.html";
+  rep.write(path);
+  return path;
+}
+
+}  // namespace scarp

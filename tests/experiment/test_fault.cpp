@@ -1,0 +1,307 @@
+// The fault stage on a tiny bed: the block moves the commanded distance along the fault, the
+// captures happen at their throws, the footwall far field barely moves while the hanging wall
+// rises about the throw, a normal-sense run moves the block down, and a run killed after any
+// checkpoint resumes bit-identically.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "analysis/bulk.h"
+#include "engine/world.h"
+#include "experiment/container.h"
+#include "experiment/fault.h"
+#include "experiment/specimen.h"
+#include "fault_bed.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+
+using namespace scarp;
+using namespace scarp::fault_test;
+
+namespace {
+
+StageContext context_for(const std::string& dir) {
+  StageContext ctx;
+  ctx.dir = dir;
+  ctx.threads = 1;
+  ctx.checkpoint_every_s = 1e9;
+  return ctx;
+}
+
+FaultResult fault_tiny(const ExperimentConfig& c, double g, const std::string& dir,
+                       StageContext* ctx_in = nullptr) {
+  FaultOptions o;
+  o.g_level = g;
+  o.specimen = tiny_bed();
+  StageContext ctx = ctx_in ? *ctx_in : context_for(dir);
+  ctx.dir = dir;
+  return run_fault(c, o, ctx);
+}
+
+// Mean displacement of the disks with initial x in [x0, x1] between two worlds (by id).
+void mean_displacement(const World& a, const World& b, double x0, double x1, double& ux,
+                       double& uy) {
+  std::map<long, std::size_t> ib;
+  for (std::size_t i = 0; i < b.size(); ++i) ib[b.id()[i]] = i;
+  double sx = 0, sy = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a.x()[i] < x0 || a.x()[i] > x1) continue;
+    const std::size_t j = ib.at(a.id()[i]);
+    sx += b.x()[j] - a.x()[i];
+    sy += b.y()[j] - a.y()[i];
+    ++n;
+  }
+  ASSERT_GT(n, 5);
+  ux = sx / static_cast<double>(n);
+  uy = sy / static_cast<double>(n);
+}
+
+}  // namespace
+
+TEST(FaultPlan, CapturesEveryProfileThrowAndTheSnapshots) {
+  FaultConfig f;
+  const std::vector<CapturePlan> p = capture_plan(f);
+  ASSERT_EQ(p.size(), 20u);  // S1..S20; 10..50 mm fall on the 2.5 mm grid
+  for (std::size_t k = 0; k < p.size(); ++k)
+    EXPECT_NEAR(p[k].throw_m, 0.0025 * static_cast<double>(k + 1), 1e-12);
+  int snaps = 0;
+  for (const CapturePlan& c : p) snaps += c.snapshot ? 1 : 0;
+  EXPECT_EQ(snaps, 5);
+  EXPECT_TRUE(p[3].snapshot);   // 10 mm
+  EXPECT_TRUE(p.back().snapshot);
+  f.profile_every_m = 0.004;
+  f.throw_m = 0.01;
+  f.snapshot_throws_m = {0.005};
+  const std::vector<CapturePlan> q = capture_plan(f);
+  ASSERT_EQ(q.size(), 4u);  // 4, 5 (snapshot), 8, 10 (final)
+  EXPECT_NEAR(q[1].throw_m, 0.005, 1e-15);
+  EXPECT_TRUE(q[1].snapshot);
+  EXPECT_NEAR(q[3].throw_m, 0.01, 1e-15);
+  EXPECT_TRUE(q[3].snapshot);
+}
+
+TEST(FaultPlan, Labels) {
+  EXPECT_EQ(throw_label(0.0025), "2.5mm");
+  EXPECT_EQ(throw_label(0.010), "10mm");
+  EXPECT_EQ(throw_label(0.0), "0mm");
+  EXPECT_EQ(g_label(80), "80");
+  EXPECT_EQ(g_label(12.5), "12.5");
+  EXPECT_EQ(fault_dir_name(40), "fault-40g");
+}
+
+TEST(FaultSpeed, AutomaticSpeedKeepsTheInertialNumberAtTheLimit) {
+  const ExperimentConfig c0 = tiny_config("unused");
+  const World w = load_specimen(tiny_bed());
+  ExperimentConfig c = c0;
+  c.fault.speed_m_s = 0;
+  for (double g : {1.0, 40.0, 80.0}) {
+    const SpeedChoice s = choose_fault_speed(c, w, g);
+    EXPECT_TRUE(s.automatic);
+    EXPECT_LE(s.inertial_number, c.fault.max_inertial_number * (1 + 1e-9)) << g;
+    EXPECT_GT(s.inertial_number, 0.85 * c.fault.max_inertial_number) << g;  // 2-digit rounding
+    EXPECT_NEAR(s.band_width_m, 10 * s.mean_diameter_m, 1e-15);
+    EXPECT_NEAR(s.inertial_number,
+                analysis::inertial_number(s.speed_m_s / s.band_width_m, s.mean_diameter_m, 1850,
+                                          s.mean_stress_Pa),
+                1e-12);
+  }
+  // higher g, higher stress, faster quasi-static speed (I ~ v / sqrt(p))
+  EXPECT_GT(choose_fault_speed(c, w, 80).speed_m_s, choose_fault_speed(c, w, 1).speed_m_s);
+  c.fault.speed_m_s = 0.123;
+  const SpeedChoice f = choose_fault_speed(c, w, 1);
+  EXPECT_FALSE(f.automatic);
+  EXPECT_EQ(f.speed_m_s, 0.123);
+}
+
+TEST(FaultStage, BlockMovesTheCommandedDistanceAndCapturesAtTheThrows) {
+  TempDir t("fault_basic");
+  const ExperimentConfig c = tiny_config(t.str());
+  const std::string dir = t.str() + "/fault-1g";
+  const FaultResult r = fault_tiny(c, 1.0, dir);
+  const double b = 60.0 * std::numbers::pi / 180.0, slip = c.fault.throw_m / std::sin(b);
+  const double step_motion = 1e-6;  // far more than one step's motion at 0.05 m/s
+  EXPECT_GE(r.final_throw_m, c.fault.throw_m);
+  EXPECT_LT(r.final_throw_m, c.fault.throw_m + step_motion);
+  const World w1 = load_specimen(dir + "/specimen.scarp");
+  double dx = 0, dy = 0;
+  w1.group_displacement(kBlockGroup, dx, dy);
+  EXPECT_NEAR(dx, slip * std::cos(b), step_motion);
+  EXPECT_NEAR(dy, slip * std::sin(b), step_motion);
+  EXPECT_NEAR(dy, r.final_throw_m, 1e-12);
+  // walls 1, 4, 5 moved with the block, walls 2 and 3 did not
+  for (const Wall& wl : w1.walls()) {
+    if (wl.label == 2) {
+      EXPECT_EQ(wl.ay, 0.0);
+    }
+    if (wl.label == 3) {
+      EXPECT_EQ(wl.ax, c.specimen.box_right_m);
+    }
+    if (wl.label == 4) {
+      EXPECT_NEAR(wl.ax, c.specimen.box_left_m + dx, 1e-12);
+    }
+  }
+  // captures at 1, 2 (snapshot), 3 mm, each reached within one step
+  ASSERT_EQ(r.captures.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(r.captures[k].target_m, 0.001 * static_cast<double>(k + 1), 1e-12);
+    EXPECT_GE(r.captures[k].throw_m, r.captures[k].target_m - 1e-12);
+    EXPECT_LT(r.captures[k].throw_m, r.captures[k].target_m + step_motion);
+    if (k) {
+      EXPECT_GT(r.captures[k].step, r.captures[k - 1].step);
+    }
+  }
+  EXPECT_TRUE(r.captures[1].snapshot);
+  EXPECT_EQ(r.speed.speed_m_s, 0.05);
+  EXPECT_GT(r.steps_fault, 0);
+  // the simulated time is the slip over the speed
+  EXPECT_NEAR(r.simulated_time_s, slip / 0.05, 2e-6 / 0.05);
+
+  // the sand: hanging wall up by about the throw, footwall far field barely moving
+  const World w0 = load_specimen(dir + "/initial.scarp");
+  double hx = 0, hy = 0, fx = 0, fy = 0;
+  mean_displacement(w0, w1, -0.028, -0.018, hx, hy);
+  mean_displacement(w0, w1, 0.045, 0.058, fx, fy);
+  EXPECT_GT(hy, 0.6 * c.fault.throw_m);
+  EXPECT_LT(hy, 1.3 * c.fault.throw_m);
+  EXPECT_LT(std::hypot(fx, fy), 0.15 * c.fault.throw_m);
+  // the sand resists the block: it pushes back down on it
+  EXPECT_LT(r.captures.back().fy_N_per_m, 0.0);
+
+  // files
+  for (const char* f : {"profiles.csv", "reaction.csv", "markers_0mm.csv", "markers_1mm.csv",
+                        "markers_2mm.csv", "markers_3mm.csv", "summary.json", "fault.done",
+                        "initial.scarp", "specimen.scarp"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  const CsvTable p = read_csv(dir + "/profiles.csv",
+                              {"x_mm", "dy_mm_at_1mm", "dy_mm_at_2mm", "dy_mm_at_3mm"});
+  EXPECT_GT(p.rows.size(), 60u);
+  // the profile: up on the hanging wall, flat on the far footwall
+  double up = 0, far = 0;
+  long nu = 0, nf = 0;
+  for (const auto& row : p.rows) {
+    if (row[0] < -20) up += row[3], ++nu;
+    if (row[0] > 45) far += row[3], ++nf;
+  }
+  EXPECT_GT(up / static_cast<double>(nu), 1.5);
+  EXPECT_LT(std::fabs(far / static_cast<double>(nf)), 0.5);
+  const CsvTable re = read_csv(dir + "/reaction.csv", {"throw_mm", "fx_N_per_m", "fy_N_per_m"});
+  EXPECT_EQ(re.rows.size(), 3u);
+  const CsvTable mk = read_csv(dir + "/markers_3mm.csv",
+                               {"id", "marker_layer", "x0_mm", "y0_mm", "x_mm", "y_mm"});
+  EXPECT_GT(mk.rows.size(), 20u);
+  const std::string js = read_file(dir + "/summary.json");
+  for (const char* k : {"\"stage\": \"fault\"", "\"final_throw_mm\"", "\"inertial_number\"",
+                        "\"speed_m_s\"", "\"captures\"", "\"state_hash\"", "\"prototype\""})
+    EXPECT_NE(js.find(k), std::string::npos) << k;
+
+  // a rerun finds the run finished and does nothing
+  FaultOptions o;
+  o.g_level = 1;
+  const ExperimentConfig c2 = c;
+  StageContext ctx = context_for(dir);
+  const FaultResult again = run_fault(c2, o, ctx);
+  EXPECT_TRUE(again.skipped);
+  EXPECT_EQ(again.state_hash, r.state_hash);
+  EXPECT_EQ(again.steps_fault, r.steps_fault);
+}
+
+TEST(FaultStage, NormalSenseMovesTheBlockDown) {
+  TempDir t("fault_normal");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.sense = "normal";
+  c.fault.throw_m = 0.002;
+  c.fault.snapshot_throws_m = {};
+  const std::string dir = t.str() + "/fault-1g";
+  const FaultResult r = fault_tiny(c, 1.0, dir);
+  const World w1 = load_specimen(dir + "/specimen.scarp");
+  double dx = 0, dy = 0;
+  w1.group_displacement(kBlockGroup, dx, dy);
+  const double b = 60.0 * std::numbers::pi / 180.0;
+  EXPECT_NEAR(dy, -0.002, 1e-6);
+  EXPECT_NEAR(dx, -0.002 / std::tan(b), 1e-6);
+  EXPECT_NEAR(r.final_throw_m, 0.002, 1e-6);
+  const World w0 = load_specimen(dir + "/initial.scarp");
+  double hx = 0, hy = 0;
+  mean_displacement(w0, w1, -0.025, -0.018, hx, hy);
+  EXPECT_LT(hy, -0.5 * 0.002);
+}
+
+namespace {
+
+struct Killed : std::runtime_error {
+  Killed() : std::runtime_error("killed") {}
+};
+
+// Runs to the end, killing the run after the k-th checkpoint (of each attempt) and
+// resuming, until it finishes.  Returns the result and the number of kills.
+FaultResult run_with_kills(const ExperimentConfig& c, double g, const std::string& dir,
+                           int kill_after, int& kills, long& kill_step) {
+  kills = 0;
+  for (;;) {
+    int n = 0;
+    StageContext ctx = context_for(dir);
+    ctx.checkpoint_every_s = 0;  // a checkpoint at every check
+    if (kills == 0)
+      ctx.after_checkpoint = [&](long step) {
+        if (++n == kill_after) {
+          kill_step = step;
+          throw Killed();
+        }
+      };
+    try {
+      return fault_tiny(c, g, dir, &ctx);
+    } catch (const Killed&) {
+      ++kills;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
+  TempDir t("fault_resume");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.throw_m = 0.002;
+  c.fault.snapshot_throws_m = {};
+  // at 4 g from the 1 g bed: the ramp 1 -> 2 -> 4 g is settled first, then the faulting
+  const FaultResult ref = fault_tiny(c, 4.0, t.str() + "/ref");
+  EXPECT_GT(ref.steps_settle, 0);
+  const std::string ref_profiles = read_file(t.str() + "/ref/profiles.csv");
+  const std::string ref_reaction = read_file(t.str() + "/ref/reaction.csv");
+  // kill during the ramp (1st checkpoint) and during the faulting (a late one)
+  for (int kill_after : {1, 2, 12}) {
+    const std::string dir = t.str() + "/k" + std::to_string(kill_after);
+    int kills = 0;
+    long kill_step = -1;
+    const FaultResult r = run_with_kills(c, 4.0, dir, kill_after, kills, kill_step);
+    EXPECT_EQ(kills, 1) << kill_after;
+    if (kill_after == 1) {
+      EXPECT_LT(kill_step, ref.start_step);  // killed while settling at 2 or 4 g
+    }
+    if (kill_after == 12) {
+      EXPECT_GT(kill_step, ref.start_step);  // killed while faulting
+    }
+    EXPECT_TRUE(r.resumed) << kill_after;
+    EXPECT_EQ(r.state_hash, ref.state_hash) << kill_after;
+    EXPECT_EQ(r.end_step, ref.end_step) << kill_after;
+    EXPECT_EQ(read_file(dir + "/profiles.csv"), ref_profiles) << kill_after;
+    EXPECT_EQ(read_file(dir + "/reaction.csv"), ref_reaction) << kill_after;
+    EXPECT_EQ(load_specimen(dir + "/specimen.scarp").state_hash(),
+              load_specimen(t.str() + "/ref/specimen.scarp").state_hash());
+    EXPECT_FALSE(fs::exists(dir + "/fault.ckpt"));  // removed once finished
+  }
+}
+
+TEST(FaultStage, NoBedIsAnInputError) {
+  TempDir t("fault_nobed");
+  const ExperimentConfig c = tiny_config(t.str());
+  FaultOptions o;
+  o.g_level = 1;
+  StageContext ctx = context_for(t.str() + "/fault-1g");
+  EXPECT_THROW(run_fault(c, o, ctx), InputError);
+}
