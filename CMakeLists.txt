@@ -104,11 +104,16 @@ if(SCARP_BUILD_BENCH)
 endif()
 
 if(SCARP_FUZZ)
+  # Every fuzz/*.cpp is a libFuzzer target.  They link the input layers only (config, io and
+  # the engine below them), so they build quickly and do not wait on the upper layers;
+  # `scarp_fuzz` builds them all (scripts/test.sh runs each on a copy of fuzz/corpus/<name>/).
   file(GLOB _fsrc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
+  add_custom_target(scarp_fuzz)
   foreach(f ${_fsrc})
     get_filename_component(_n ${f} NAME_WE)
     add_executable(${_n} ${f})
-    target_link_libraries(${_n} PRIVATE scarp_experiment)
+    target_link_libraries(${_n} PRIVATE scarp_config scarp_io)
     target_link_options(${_n} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(scarp_fuzz ${_n})
   endforeach()
 endif()

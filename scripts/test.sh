@@ -1,6 +1,95 @@
 #!/usr/bin/env bash
-# The test command (README, CI): installs what is missing, builds, runs the unit tests.
+# The test command (README, CI): installs what is missing, then
+#   1. release build + unit tests (ctest --preset release);
+#   2. sanitize build (ASan + UBSan, GCC) + the same tests;
+#   3. fuzz build (clang + libFuzzer) + every fuzz target for a bounded time on a copy of its
+#      seed corpus (fuzz/corpus/<target>/), failing on any crash or sanitizer report.
+# Ends with one line starting "test.sh: PASSED" or "test.sh: FAILED" for CI to read.
+#
+# Environment (all optional):
+#   SCARP_JOBS=2              build and ctest parallelism
+#   SCARP_FUZZ_SECONDS=60     time per fuzz target
+#   SCARP_SANITIZE_LABEL_EXCLUDE=slow   ctest label left out of the sanitize run (empty: none)
+#   SCARP_SKIP_SANITIZE=1, SCARP_SKIP_FUZZ=1   skip a stage (local use only; CI runs all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+jobs=${SCARP_JOBS:-2}
+fuzz_seconds=${SCARP_FUZZ_SECONDS:-60}
+san_exclude=${SCARP_SANITIZE_LABEL_EXCLUDE-slow}
+t0=$(date +%s)
+stage_name="setup"
+summary=()
+
+elapsed() { local s=$(( $(date +%s) - t0 )); printf '%dm%02ds' $((s / 60)) $((s % 60)); }
+stage() { stage_name=$1; echo "== test.sh: $1 (at $(elapsed))" >&2; }
+finish() {
+  local rc=$?
+  if [ "$rc" -eq 0 ]; then
+    echo "test.sh: PASSED in $(elapsed): ${summary[*]}"
+  else
+    echo "test.sh: FAILED in stage '$stage_name' after $(elapsed) (exit $rc)${summary[*]:+; before it: ${summary[*]}}"
+  fi
+}
+trap finish EXIT
+
+# Number of tests ctest ran, from its summary line ("100% tests passed, 0 tests failed out of 42").
+count_tests() { sed -n 's/.*tests failed out of \([0-9]*\).*/\1/p' "$1" | tail -1; }
+
+# 1. release
+stage "release build"
 scripts/setup.sh release
-ctest --preset release -j2
+stage "release tests"
+log=$(mktemp)
+ctest --preset release -j"$jobs" 2>&1 | tee "$log"
+summary+=("release $(count_tests "$log") tests;")
+
+# 2. sanitizers
+if [ "${SCARP_SKIP_SANITIZE:-0}" != 1 ]; then
+  stage "sanitize build"
+  cmake --preset sanitize >/dev/null
+  cmake --build --preset sanitize -j"$jobs"
+  stage "sanitize tests"
+  label_args=()
+  [ -n "$san_exclude" ] && label_args=(-LE "$san_exclude")
+  ctest --preset sanitize -j"$jobs" "${label_args[@]}" 2>&1 | tee "$log"
+  summary+=("sanitize $(count_tests "$log") tests;")
+fi
+
+# 3. fuzzing
+if [ "${SCARP_SKIP_FUZZ:-0}" != 1 ]; then
+  stage "fuzz build"
+  cmake --preset fuzz >/dev/null
+  cmake --build --preset fuzz -j"$jobs" --target scarp_fuzz  # the fuzz targets only
+  stage "fuzzing"
+  artifacts=$PWD/build/fuzz/artifacts
+  failed=0
+  for src in fuzz/*.cpp; do
+    name=$(basename "$src" .cpp)
+    bin=$PWD/build/fuzz/$name
+    work=$(mktemp -d)
+    mkdir -p "$work/corpus"
+    [ -d "fuzz/corpus/$name" ] && cp -r "fuzz/corpus/$name/." "$work/corpus/"
+    set +e
+    (cd "$work" && "$bin" -max_total_time="$fuzz_seconds" -timeout=30 -rss_limit_mb=2048 \
+                          -print_final_stats=1 corpus >fuzz.log 2>&1)
+    rc=$?
+    set -e
+    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/fuzz.log" | tail -1)
+    if [ "$rc" -ne 0 ]; then
+      failed=1
+      mkdir -p "$artifacts"
+      cp "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-* "$artifacts/" 2>/dev/null || true
+      echo "fuzz: $name FAILED (exit $rc) after ${execs:-?} executions; log tail:" >&2
+      tail -n 60 "$work/fuzz.log" >&2
+      echo "fuzz: reproducer(s) in $artifacts; rerun with: $bin <file>" >&2
+      summary+=("$name CRASHED;")
+    else
+      echo "fuzz: $name: ${execs:-?} executions in ${fuzz_seconds} s, no crash" >&2
+      summary+=("$name ${execs:-?} execs/${fuzz_seconds}s;")
+    fi
+    rm -rf "$work"
+  done
+  [ "$failed" -eq 0 ]
+fi
+rm -f "$log"
