@@ -35,18 +35,22 @@ void register_calibrate(CLI::App& app) {
     if (r.column_width_m > 0)
       std::printf("Calibrated on a column %.1f mm wide cut from the middle of the bed\n",
                   r.column_width_m * 1e3);
-    std::printf("%12s %6s %8s %14s %10s %10s %8s\n", "Kn0_N_m", "m", "sweeps", "rms_error_mm",
-                "relative", "steps", "s");
+    std::printf("%12s %6s %8s %14s %10s %12s %10s %8s\n", "Kn0_N_m", "m", "sweeps",
+                "rms_error_mm", "relative", "marker_rms_mm", "steps", "s");
     for (std::size_t k = 0; k < r.pairs.size(); ++k) {
       const CalibrationPair& p = r.pairs[k];
-      std::printf("%12.4g %6g %8s %14.4f %10.3f %10ld %8.1f%s%s\n", p.kn0_N_m, p.m,
+      std::printf("%12.4g %6g %8s %14.4f %10.3f %12.4f %10ld %8.1f%s%s\n", p.kn0_N_m, p.m,
                   p.kn0_sweep && p.m_sweep ? "Kn0,m" : (p.kn0_sweep ? "Kn0" : "m"),
-                  p.error.rms_mm, p.error.relative, p.steps, p.seconds,
+                  p.error.rms_mm, p.error.relative, p.marker_error.rms_mm, p.steps, p.seconds,
                   p.reused ? " (earlier run)" : "", k == r.best ? "  <- best" : "");
     }
     const CalibrationPair& b = r.pairs[r.best];
     std::printf("best: Kn0 %.4g N/m, m %g (RMS %.4f mm); the paper's: Kn0 0.5e7 N/m, m 0.4\n",
                 b.kn0_N_m, b.m, b.error.rms_mm);
+    const CalibrationPair& bm = r.pairs[r.best_by_marker];
+    if (bm.marker_error.points > 0)
+      std::printf("by the top marker layer's settlements: Kn0 %.4g N/m, m %g (RMS %.4f mm)\n",
+                  bm.kn0_N_m, bm.m, bm.marker_error.rms_mm);
     std::printf("results: %s/calibrate\n", s.root().c_str());
   });
 }

@@ -1,5 +1,6 @@
 #include "experiment/calibrate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -124,6 +125,9 @@ bool read_pair_result(const std::string& path, const std::vector<double>& g_leve
     p.g_levels = g;
     p.settlement_m.clear();
     for (double s : t.values("settlement_mm")) p.settlement_m.push_back(s * 1e-3);
+    p.settlement_marker_m.clear();
+    if (std::find(t.columns.begin(), t.columns.end(), "settlement_marker_mm") != t.columns.end())
+      for (double s : t.values("settlement_marker_mm")) p.settlement_marker_m.push_back(s * 1e-3);
     p.steps = 0;
     p.seconds = 0;
     for (double s : t.values("steps")) p.steps += static_cast<long>(s);
@@ -135,23 +139,32 @@ bool read_pair_result(const std::string& path, const std::vector<double>& g_leve
 }
 
 void write_pair_result(const std::string& path, const ConsolidateResult& r) {
-  std::vector<double> g, s, st, sec;
+  std::vector<double> g, s, st, sec, mk;
+  bool markers = true;
   for (const LevelResult& L : r.levels) {
     g.push_back(L.g_level);
     s.push_back(L.settlement_m * 1e3);
     st.push_back(static_cast<double>(L.steps));
     sec.push_back(L.seconds);
+    mk.push_back(L.settlement_marker_m * 1e3);
+    markers = markers && std::isfinite(L.settlement_marker_m);
   }
-  write_csv(path, {"g_level", "settlement_mm", "steps", "seconds"}, {g, s, st, sec});
+  if (markers)
+    write_csv(path, {"g_level", "settlement_mm", "steps", "seconds", "settlement_marker_mm"},
+              {g, s, st, sec, mk});
+  else
+    write_csv(path, {"g_level", "settlement_mm", "steps", "seconds"}, {g, s, st, sec});
 }
 
 // The DEM curve at the measured g-levels after the reference (inside its range).
-analysis::CurveError compare(const CalibrationPair& p, const std::vector<double>& mg,
-                             const std::vector<double>& ms, double g_ref) {
+analysis::CurveError compare(const std::vector<double>& g, const std::vector<double>& s,
+                             const std::vector<double>& mg, const std::vector<double>& ms,
+                             double g_ref) {
   std::vector<double> num, meas;
+  if (s.size() != g.size()) return analysis::settlement_error(num, meas);
   for (std::size_t k = 0; k < mg.size(); ++k) {
     if (!(mg[k] > g_ref + 1e-9)) continue;
-    const double v = analysis::interpolate(p.g_levels, p.settlement_m, mg[k]);
+    const double v = analysis::interpolate(g, s, mg[k]);
     if (!std::isfinite(v)) continue;
     num.push_back(v);
     meas.push_back(ms[k]);
@@ -190,9 +203,14 @@ void draw_sweep(const std::string& stem, const CalibrateResult& r, bool kn0_swee
     s.marker_size = 6;
     ax.scatter(r.measured_g, mmm, s);
   }
-  for (std::size_t k = 0; k < r.pairs.size(); ++k) {
+  std::vector<std::size_t> order;  // the sweep's pairs by the swept parameter
+  for (std::size_t k = 0; k < r.pairs.size(); ++k)
+    if (kn0_sweep ? r.pairs[k].kn0_sweep : r.pairs[k].m_sweep) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return kn0_sweep ? r.pairs[a].kn0_N_m < r.pairs[b].kn0_N_m : r.pairs[a].m < r.pairs[b].m;
+  });
+  for (std::size_t k : order) {
     const CalibrationPair& p = r.pairs[k];
-    if (kn0_sweep ? !p.kn0_sweep : !p.m_sweep) continue;
     std::vector<double> s;
     for (double v : p.settlement_m) s.push_back(v * 1e3);
     std::string lab = kn0_sweep ? "Kn0 " + kn0_text(p.kn0_N_m) : "m " + g_label(p.m);
@@ -354,16 +372,28 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
       p.seconds = 0;
       for (const LevelResult& L : cr.levels) p.seconds += L.seconds;
     }
-    p.error = compare(p, r.measured_g, r.measured_settlement_m, g0);
+    p.error = compare(p.g_levels, p.settlement_m, r.measured_g, r.measured_settlement_m, g0);
+    p.marker_error =
+        compare(p.g_levels, p.settlement_marker_m, r.measured_g, r.measured_settlement_m, g0);
   }
   for (std::size_t k = 1; k < r.pairs.size(); ++k)
     if (r.pairs[k].error.rms_m < r.pairs[r.best].error.rms_m) r.best = k;
+  r.best_by_marker = r.best;
+  bool markers = true;
+  for (const CalibrationPair& p : r.pairs) markers = markers && p.marker_error.points > 0;
+  if (markers) {
+    r.best_by_marker = 0;
+    for (std::size_t k = 1; k < r.pairs.size(); ++k)
+      if (r.pairs[k].marker_error.rms_m < r.pairs[r.best_by_marker].marker_error.rms_m)
+        r.best_by_marker = k;
+  }
 
   // sweep.csv
   {
     std::vector<std::string> cols = {"kn0_N_m",      "m",         "kn0_sweep",
                                      "m_sweep",      "rms_error_mm", "relative_error",
-                                     "max_error_mm", "steps",     "seconds"};
+                                     "max_error_mm", "steps",     "seconds",
+                                     "rms_error_marker_mm"};
     std::vector<std::vector<double>> data(cols.size());
     for (double g : G) cols.push_back("settlement_" + g_label(g) + "g_mm");
     data.resize(cols.size());
@@ -377,7 +407,8 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
       data[6].push_back(p.error.max_abs_m * 1e3);
       data[7].push_back(static_cast<double>(p.steps));
       data[8].push_back(p.seconds);
-      for (std::size_t q = 0; q < G.size(); ++q) data[9 + q].push_back(p.settlement_m[q] * 1e3);
+      data[9].push_back(p.marker_error.rms_mm);
+      for (std::size_t q = 0; q < G.size(); ++q) data[10 + q].push_back(p.settlement_m[q] * 1e3);
     }
     write_csv(ctx.dir + "/sweep.csv", cols, data);
   }
@@ -449,6 +480,8 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
     q.set("relative_error", p.error.relative);
     q.set("max_error_mm", p.error.max_abs_m * 1e3);
     q.set("points", static_cast<long>(p.error.points));
+    q.set("settlement_marker_mm", numbers(p.settlement_marker_m, 1e3));
+    q.set("rms_error_marker_mm", p.marker_error.rms_mm);
     q.set("steps", p.steps);
     q.set("seconds", p.seconds);
     q.set("reused", p.reused);
@@ -462,6 +495,10 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
   best.set("rms_error_mm", b.error.rms_mm);
   best.set("relative_error", b.error.relative);
   j.set("best", best);
+  const CalibrationPair& bm = r.pairs[r.best_by_marker];
+  j.set("best_by_marker", Json::object({{"kn0_N_m", bm.kn0_N_m},
+                                        {"m", bm.m},
+                                        {"rms_error_marker_mm", bm.marker_error.rms_mm}}));
   j.set("paper_best", Json::object({{"kn0_N_m", 0.5e7}, {"m", 0.4}}));
   j.set("wall_time_s", r.seconds);
   j.set("threads", c.threads);

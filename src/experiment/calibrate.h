@@ -14,7 +14,9 @@
 //   * calibration.measured_csv (columns g_level, settlement_mm, relative to the first g-level):
 //     the DEM curve is interpolated linearly in g at the measured g-levels inside its range;
 //     B and m of Eq. 2 are fitted to the data (analysis::fit_eq2) and reported.
-// The best pair has the smallest RMS error (the first in sweep order on a tie).
+// The best pair has the smallest RMS error of its surface settlements (the first in sweep
+// order on a tie); the error of the top marker layer's settlements (less noisy on small beds)
+// is reported beside it, with the pair it would pick.
 //
 // Folder <stage>/ (docs/outputs.md): analytic.txt, measured.csv, sweep.csv, summary.json,
 // settlement_kn0.png/.svg (Fig. 15), settlement_m.png/.svg (Fig. 16), measured_fit.png/.svg (with a
@@ -57,10 +59,12 @@ struct CalibrationPair {
   bool kn0_sweep = false, m_sweep = false;  // which sweeps it belongs to
   std::string dir;                          // its folder, relative to the stage folder
   std::vector<double> g_levels, settlement_m;
+  std::vector<double> settlement_marker_m;  // top marker layer (consolidate.h); empty if none
   long steps = 0;
   double seconds = 0;
   bool reused = false;  // read back from an earlier run
-  analysis::CurveError error;
+  analysis::CurveError error;         // surface settlement vs measured: what picks the best
+  analysis::CurveError marker_error;  // top marker layer vs measured (information)
 };
 
 struct CalibrateResult {
@@ -72,6 +76,7 @@ struct CalibrateResult {
   double column_width_m = 0;
   std::vector<CalibrationPair> pairs;
   std::size_t best = 0;
+  std::size_t best_by_marker = 0;  // by the marker-layer error (== best without markers)
   double seconds = 0;
 };
 

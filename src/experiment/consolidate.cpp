@@ -32,28 +32,91 @@ std::string g_label(double g_level) {
   return buf;
 }
 
-long cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
-                double wall_ks_N_m, double wall_mu) {
+double force_across_line(const World& w, double x_m) {
+  double f = 0;
+  for (const ContactRecord& c : w.contacts()) {
+    if (c.j < 0) continue;
+    const double xi = w.x()[static_cast<std::size_t>(c.i)], xj = w.x()[static_cast<std::size_t>(c.j)];
+    if ((xi < x_m) == (xj < x_m)) continue;
+    const double fx = c.fn * c.nx - c.fs * c.ny;  // on j
+    f += xj >= x_m ? fx : -fx;  // compression pushes the right-hand ball to the right
+  }
+  return f;
+}
+
+ColumnCut cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
+                     double wall_ks_N_m, double wall_mu) {
   const double lo = x_mid_m - 0.5 * width_m, hi = x_mid_m + 0.5 * width_m;
-  std::vector<char> cut(w.size(), 0);
-  long removed = 0;
+  ColumnCut cut;
+  cut.target_left_N = force_across_line(w, lo);
+  cut.target_right_N = force_across_line(w, hi);
+  std::vector<char> remove(w.size(), 0);
   for (std::size_t i = 0; i < w.size(); ++i) {
     const double x = w.x()[i], r = w.radius()[i];
-    cut[i] = (x - r < lo || x + r > hi) ? 1 : 0;
-    removed += cut[i];
+    remove[i] = (x - r < lo || x + r > hi) ? 1 : 0;
+    cut.removed += remove[i];
   }
-  w.remove_balls(cut);
-  auto wall = [&](double x, int label) {
+  w.remove_balls(remove);
+  auto wall = [&](double x, int group, int label) {
     Wall wl;
     wl.ax = x, wl.ay = 0.0, wl.bx = x, wl.by = top_m;
     wl.kn = wall_kn_N_m, wl.ks = wall_ks_N_m, wl.mu = wall_mu;
-    wl.group = -1;
+    wl.group = group;
     wl.label = label;
-    w.add_wall(wl);
+    const std::size_t k = w.add_wall(wl);
+    w.set_group_velocity(group, 0.0, 0.0);
+    return k;
   };
-  wall(lo, 6);
-  wall(hi, 7);
-  return removed;
+  cut.left_wall = wall(lo, kColumnLeftGroup, 6);
+  cut.right_wall = wall(hi, kColumnRightGroup, 7);
+  return cut;
+}
+
+long servo_column_walls(World& w, const ColumnCut& cut, const ServoOptions& o,
+                        const std::string& stage) {
+  if (o.update_every <= 0) throw std::invalid_argument("servo: update_every must be > 0");
+  const long start = w.step_count();
+  const int wall_of[2] = {static_cast<int>(cut.left_wall), static_cast<int>(cut.right_wall)};
+  const int group[2] = {kColumnLeftGroup, kColumnRightGroup};
+  // a column on a frictionless base pushes both walls equally: one target, the mean
+  const double mean_target = 0.5 * (cut.target_left_N + cut.target_right_N);
+  const double target[2] = {mean_target, mean_target};
+  const double inward[2] = {1.0, -1.0};
+  for (;;) {
+    // the force on each wall and the stiffness of its contacts (ball kn; the wall's 6e12 N/m
+    // in series changes nothing)
+    double f[2], k[2] = {0, 0};
+    for (int s = 0; s < 2; ++s) {
+      double fx = 0, fy = 0;
+      w.group_reaction(group[s], fx, fy);
+      f[s] = std::fabs(fx);
+    }
+    for (const ContactRecord& c : w.contacts())
+      for (int s = 0; s < 2; ++s)
+        if (c.j == -wall_of[s] - 1) k[s] += w.kn()[static_cast<std::size_t>(c.i)];
+    bool done = w.step_count() > start && w.diagnostics().unbalanced_ratio < o.ratio_target;
+    for (int s = 0; s < 2; ++s)
+      done = done && std::fabs(f[s] - target[s]) <= o.tolerance * std::fabs(target[s]);
+    if (done) break;
+    if (w.step_count() - start >= o.max_steps) {
+      std::ostringstream m;
+      m << stage << ": the column walls did not reach their target forces (" << f[0] << ", "
+        << f[1] << " N/m; targets " << target[0] << ", " << target[1] << ") after "
+        << (w.step_count() - start) << " steps";
+      throw RunError(m.str());
+    }
+    const long now = w.step_count();
+    const long n = (now / o.update_every + 1) * o.update_every - now;
+    const double h = w.dt() * static_cast<double>(n);
+    for (int s = 0; s < 2; ++s) {
+      double v = k[s] > 0 ? o.gain * (target[s] - f[s]) / (k[s] * h) : o.max_speed_m_s;
+      v = std::clamp(v, -o.max_speed_m_s, o.max_speed_m_s);
+      w.set_group_velocity(group[s], inward[s] * v, 0.0);
+    }
+    w.step(n);
+  }
+  for (int s = 0; s < 2; ++s) w.set_group_velocity(group[s], 0.0, 0.0);
+  return w.step_count() - start;
 }
 
 namespace {
@@ -75,9 +138,9 @@ std::vector<double> fields(const LevelResult& r) {
           r.sigma_mid_kPa, r.M_kPa,            r.M_sigma_kPa,      r.M_eq2_kPa,
           r.M_secant_kPa,  r.K0,               r.stress_error_rel, r.stress_error_kPa,
           r.unit_weight_kN_m3, r.solid_fraction, r.ratio,          static_cast<double>(r.steps),
-          r.seconds};
+          r.seconds,       r.marker_y_m,       r.settlement_marker_m};
 }
-constexpr std::size_t kRecordFields = 17;
+constexpr std::size_t kRecordFields = 19;
 
 LevelResult from_fields(const std::vector<double>& f) {
   LevelResult r;
@@ -87,6 +150,8 @@ LevelResult from_fields(const std::vector<double>& f) {
   r.unit_weight_kN_m3 = f[12], r.solid_fraction = f[13], r.ratio = f[14];
   r.steps = static_cast<long>(f[15]);
   r.seconds = f[16];
+  r.marker_y_m = f[17];
+  r.settlement_marker_m = f[18];
   return r;
 }
 
@@ -135,6 +200,8 @@ struct LevelState {
   bool started = false;
   long level_start_step = 0;
   double level_seconds = 0;
+  long column_removed = 0, column_servo_steps = 0;
+  double column_target_N = 0;
   std::vector<LevelResult> records;
   std::vector<std::vector<StressSample>> profiles;
 };
@@ -144,6 +211,8 @@ std::string encode(const LevelState& p, const World& w) {
   o.precision(17);
   o << kPayloadTag << "\nnext_level = " << p.next_level << "\nstarted = " << (p.started ? 1 : 0)
     << "\nlevel_start_step = " << p.level_start_step << "\nlevel_seconds = " << p.level_seconds
+    << "\ncolumn_removed = " << p.column_removed << "\ncolumn_servo_steps = "
+    << p.column_servo_steps << "\ncolumn_target_N = " << p.column_target_N
     << "\nrecords = " << p.records.size() << "\n";
   for (std::size_t k = 0; k < p.records.size(); ++k) {
     o << "rec";
@@ -174,6 +243,9 @@ LevelState decode(const std::string& payload, World& w, const std::string& where
     p.started = std::stoi(next("started = ")) != 0;
     p.level_start_step = std::stol(next("level_start_step = "));
     p.level_seconds = std::stod(next("level_seconds = "));
+    p.column_removed = std::stol(next("column_removed = "));
+    p.column_servo_steps = std::stol(next("column_servo_steps = "));
+    p.column_target_N = std::stod(next("column_target_N = "));
     const std::size_t n = std::stoul(next("records = "));
     for (std::size_t k = 0; k < n; ++k) {
       p.records.push_back(from_fields(get_numbers(next("rec"), kRecordFields, where)));
@@ -217,6 +289,22 @@ ProfileStats profile_stats(const std::vector<StressSample>& s) {
     r.err_kPa = std::sqrt(ek / dn);
   }
   return r;
+}
+
+// Mean centre elevation of the disks of the highest marker layer whose centre lies in the
+// window; NaN when no disk is tagged.
+double top_marker_y(const World& w, const BedWindow& win) {
+  int top = 0;
+  for (int t : w.tag()) top = std::max(top, t);
+  if (top <= 0) return kNaN;
+  double s = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (w.tag()[i] == top && w.x()[i] >= win.x_min_m && w.x()[i] <= win.x_max_m) {
+      s += w.y()[i];
+      ++n;
+    }
+  return n ? s / static_cast<double>(n) : kNaN;
 }
 
 // Circle centres from one radius below the surface down to one radius above the base, top
@@ -263,7 +351,8 @@ void write_level_csv(const std::string& path, const std::vector<LevelResult>& L)
   write_csv(path,
             {"g_level", "settlement_mm", "measured_eq2_mm", "surface_mm", "M_kPa", "sigma_mid_kPa",
              "K0", "steps", "seconds", "M_sigma_kPa", "M_eq2_kPa", "M_secant_kPa",
-             "stress_error_rel", "unit_weight_kN_m3", "solid_fraction", "unbalanced_ratio"},
+             "stress_error_rel", "unit_weight_kN_m3", "solid_fraction", "unbalanced_ratio",
+             "settlement_marker_mm"},
             {col(L, &LevelResult::g_level), col(L, &LevelResult::settlement_m, 1e3),
              col(L, &LevelResult::measured_m, 1e3), col(L, &LevelResult::surface_m, 1e3),
              col(L, &LevelResult::M_kPa), col(L, &LevelResult::sigma_mid_kPa),
@@ -271,7 +360,7 @@ void write_level_csv(const std::string& path, const std::vector<LevelResult>& L)
              col(L, &LevelResult::M_sigma_kPa), col(L, &LevelResult::M_eq2_kPa),
              col(L, &LevelResult::M_secant_kPa), col(L, &LevelResult::stress_error_rel),
              col(L, &LevelResult::unit_weight_kN_m3), col(L, &LevelResult::solid_fraction),
-             col(L, &LevelResult::ratio)});
+             col(L, &LevelResult::ratio), col(L, &LevelResult::settlement_marker_m, 1e3)});
 }
 
 plot::Style style(const std::string& label, plot::Marker mk, plot::Dash dash = plot::Dash::Solid,
@@ -306,6 +395,10 @@ void draw_settlement(const std::string& stem, const ConsolidateResult& r) {
   lab << "DEM (Kn0 " << r.stiffness.kn0 / 1e7 << "e7 N/m, m " << r.stiffness.exponent << ")";
   ax.line(col(r.levels, &LevelResult::g_level), col(r.levels, &LevelResult::settlement_m, 1e3),
           style(lab.str(), plot::Marker::Circle));
+  if (std::isfinite(r.levels.back().settlement_marker_m))
+    ax.line(col(r.levels, &LevelResult::g_level),
+            col(r.levels, &LevelResult::settlement_marker_m, 1e3),
+            style("DEM, top marker layer", plot::Marker::Diamond, plot::Dash::Dotted));
   ax.ylim(0, NAN).legend(plot::Loc::UpperLeft);
   plot::save(fig, stem);
 }
@@ -391,6 +484,11 @@ void write_summary(const std::string& path, const ExperimentConfig& c, const Con
   j.set("disks", r.disks);
   j.set("column_width_mm", r.column_width_m * 1e3);
   j.set("column_x_mm", r.column_x_m * 1e3);
+  if (r.column_width_m > 0) {
+    j.set("column_removed_disks", r.column_removed);
+    j.set("column_wall_force_N_m", r.column_target_N);
+    j.set("column_servo_steps", r.column_servo_steps);
+  }
   Json st = Json::object();
   st.set("kn0_N_m", r.stiffness.kn0);
   st.set("m", r.stiffness.exponent);
@@ -409,6 +507,7 @@ void write_summary(const std::string& path, const ExperimentConfig& c, const Con
   j.set("eq2", e);
   j.set("settlement_mm", numbers(col(L, &LevelResult::settlement_m, 1e3)));
   j.set("measured_eq2_settlement_mm", numbers(col(L, &LevelResult::measured_m, 1e3)));
+  j.set("settlement_marker_mm", numbers(col(L, &LevelResult::settlement_marker_m, 1e3)));
   j.set("settlement_last_mm", L.back().settlement_m * 1e3);
   j.set("measured_eq2_last_mm", L.back().measured_m * 1e3);
   j.set("settlement_rms_error_mm", r.error.rms_mm);
@@ -498,10 +597,24 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   } else {
     w = std::move(bed);
     if (o.column_width_m > 0) {
-      const long cut = cut_column(w, r.column_x_m, o.column_width_m, top, c.contact.wall_kn_N_m,
-                                  c.contact.wall_ks_N_m, c.contact.wall_friction);
-      ctx.event(o.stage, "column " + g_label(o.column_width_m * 1e3) + " mm wide: removed " +
-                             std::to_string(cut) + " disks, " + std::to_string(w.size()) + " left");
+      const ColumnCut cut = cut_column(w, r.column_x_m, o.column_width_m, top,
+                                       c.contact.wall_kn_N_m, c.contact.wall_ks_N_m,
+                                       c.contact.wall_friction);
+      w.set_g_level(cc.g_levels.front());
+      apply_depth_stiffness(w, law);
+      ServoOptions sv;
+      sv.ratio_target = c.specimen.settle_ratio;
+      sv.max_steps = c.specimen.settle_max_steps;
+      const long steps = servo_column_walls(w, cut, sv, o.stage + " column walls");
+      p.column_removed = cut.removed;
+      p.column_servo_steps = steps;
+      p.column_target_N = 0.5 * (cut.target_left_N + cut.target_right_N);
+      std::ostringstream m;
+      m.precision(4);
+      m << "column " << o.column_width_m * 1e3 << " mm wide: removed " << cut.removed
+        << " disks, " << w.size() << " left; walls servoed to " << cut.target_left_N << " and "
+        << cut.target_right_N << " N/m in " << steps << " steps";
+      ctx.event(o.stage, m.str());
     }
   }
   w.set_threads(c.threads);
@@ -549,6 +662,8 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     L.g_level = g;
     L.surface_m = bm.surface_m;
     L.settlement_m = p.records.empty() ? 0.0 : p.records.front().surface_m - bm.surface_m;
+    L.marker_y_m = top_marker_y(w, win);
+    L.settlement_marker_m = p.records.empty() ? 0.0 : p.records.front().marker_y_m - L.marker_y_m;
     L.measured_m = analysis::eq2_settlement_relative_m(g, G, H, r.eq2_B_kPa, r.eq2_m,
                                                        cc.g_levels.front());
     L.sigma_mid_kPa = analysis::overburden_kPa(G, g, 0.5 * H);
@@ -607,6 +722,9 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   }
 
   r.levels = p.records;
+  r.column_removed = p.column_removed;
+  r.column_servo_steps = p.column_servo_steps;
+  r.column_target_N = p.column_target_N;
   r.profiles = p.profiles;
   for (const LevelResult& L : r.levels) {
     r.steps += L.steps;

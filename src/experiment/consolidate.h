@@ -6,6 +6,9 @@
 //   * the surface settlement relative to the first level (mean surface over the central
 //     consolidation.central_fraction of the bed, bed_measure.h), and the measured curve of
 //     Eq. 2 relative to the same level (analysis/consolidation.h; B, m from [calibration]);
+//     beside it the settlement of the top marker layer (the mean elevation of its disks in the
+//     same window): on small beds the surface scan jumps when a surface grain moves, the
+//     marker layer averages over the same disks at every level;
 //   * the vertical stress profile from the contacts: consolidation.profile_points PFC
 //     measurement circles of radius consolidation.measure_radius_m in the central column, from
 //     one radius above the base to one radius below the surface, against gamma N D (gamma the
@@ -36,8 +39,15 @@
 // Narrow column [calibration.column_width_m]: with ConsolidateOptions::column_width_m > 0 the
 // disks that reach outside a column of that width about the middle of the bed are deleted and
 // two vertical walls (friction contact.wall_friction) put at its edges before the first level.
+// Deleting the disks that cross the edges leaves gaps along the walls, into which the column
+// would spread, losing its lateral stress (K0 falls from the bed's ~0.45 to ~0.33 at 80 g and
+// the column settles about twice as much as the bed).  So the walls are then servo-controlled
+// [decision] until each carries the horizontal force that the removed material exerted across
+// its line before the cut (the contact forces crossing the line: sigma_h integrated over the
+// bed height), and fixed there for the whole consolidation (the K0 condition of the bed).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -76,6 +86,10 @@ struct LevelResult {
   double surface_m = 0;         // mean surface elevation over the central window
   double settlement_m = 0;      // relative to the first level, positive downward
   double measured_m = 0;        // Eq. 2, relative to the first level
+  // The same from the disks of the top marker layer (mean centre elevation of its disks in the
+  // central window, tracked: no grain swaps at the surface); NaN without marker layers.
+  double marker_y_m = 0;
+  double settlement_marker_m = 0;
   double sigma_mid_kPa = 0;     // gamma N H/2, the overburden at mid-depth
   double M_kPa = 0;             // incremental constrained modulus since the previous level
   double M_sigma_kPa = 0;       // the stress M_kPa belongs to (mean of the two levels)
@@ -103,6 +117,9 @@ struct ConsolidateResult {
   analysis::PowerLawFit eq2_modulus_fit;  // the same through Eq. 2's incremental moduli
   double column_width_m = 0;
   double column_x_m = 0;    // the column's (and the stress profile's) centre
+  long column_removed = 0;  // disks deleted by the cut
+  double column_target_N = 0;   // mean of the two walls' target forces
+  long column_servo_steps = 0;
   DepthStiffness stiffness;
   std::vector<std::string> specimens;  // file names in the stage folder
   std::uint64_t final_state_hash = 0;  // World::state_hash() at the last level
@@ -116,9 +133,38 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
 // "1", "40", "12.5": a g-level in file names (%.6g, as the fault stage reads them).
 std::string g_label(double g_level);
 
+// Wall groups of the column's walls (the fault block is group 0, container.h).
+inline constexpr int kColumnLeftGroup = 1;
+inline constexpr int kColumnRightGroup = 2;
+
+// Horizontal force across the vertical line x = x_m carried by the ball-ball contacts whose
+// centres lie on opposite sides of it, N per metre of thickness, compression positive.
+double force_across_line(const World& w, double x_m);
+
+struct ColumnCut {
+  long removed = 0;                           // disks deleted
+  std::size_t left_wall = 0, right_wall = 0;  // wall indices (labels 6 and 7)
+  double target_left_N = 0, target_right_N = 0;  // force across each edge before the cut
+};
+
 // Deletes the disks that reach outside [x_mid - width/2, x_mid + width/2] and adds two
-// vertical walls there (labels 6 and 7, from the base to top_m).  Returns the disks removed.
-long cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
-                double wall_ks_N_m, double wall_mu);
+// vertical walls there (labels 6 and 7, groups kColumnLeftGroup / kColumnRightGroup, from the
+// base to top_m), at rest.  The targets are measured before the cut.
+ColumnCut cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
+                     double wall_ks_N_m, double wall_mu);
+
+struct ServoOptions {
+  double tolerance = 0.02;    // |F - target| <= tolerance * target on both walls ...
+  double ratio_target = 0.01; // ... and the unbalanced-force ratio below this: done
+  long update_every = 10;     // steps between velocity updates (absolute multiples)
+  double gain = 0.5;          // fraction of the force error corrected per update
+  double max_speed_m_s = 0.02;
+  long max_steps = 2000000;   // RunError beyond this
+};
+
+// Moves the two column walls horizontally (servo) until each carries the mean of the two
+// targets (a column on a frictionless base pushes both walls equally), then stops them.  Deterministic (decisions at absolute step counts).  Returns the steps taken.
+long servo_column_walls(World& w, const ColumnCut& cut, const ServoOptions& o,
+                        const std::string& stage);
 
 }  // namespace scarp

@@ -55,6 +55,11 @@ TEST(Consolidate, SettlementGrowsStressFollowsOverburden) {
   EXPECT_EQ(r.levels[0].settlement_m, 0.0);
   EXPECT_GT(r.levels[1].settlement_m, 0.0);
   EXPECT_GT(r.levels[2].settlement_m, r.levels[1].settlement_m);
+  // the top marker layer settles too, by about as much
+  EXPECT_GT(r.levels[1].settlement_marker_m, 0.0);
+  EXPECT_GT(r.levels[2].settlement_marker_m, r.levels[1].settlement_marker_m);
+  EXPECT_NEAR(r.levels[2].settlement_marker_m, r.levels[2].settlement_m,
+              0.5 * r.levels[2].settlement_m);
   // the measured (Eq. 2) curve grows too, and the moduli are defined after the first level
   EXPECT_GT(r.levels[2].measured_m, r.levels[1].measured_m);
   EXPECT_TRUE(std::isnan(r.levels[0].M_kPa));
@@ -150,16 +155,46 @@ TEST(Consolidate, ColumnIsCutAndWalled) {
   const std::string bed = small_bed();
   World w = load_specimen(bed);
   const std::size_t n0 = w.size(), walls0 = w.walls().size();
-  const long cut = cut_column(w, 0.0, 0.03, 0.1, 6e12, 6e12, 0.0);
-  EXPECT_GT(cut, 0);
-  EXPECT_EQ(w.size() + static_cast<std::size_t>(cut), n0);
+  const double across = force_across_line(w, -0.015);
+  const ColumnCut cut = cut_column(w, 0.0, 0.03, 0.1, 6e12, 6e12, 0.0);
+  EXPECT_GT(cut.removed, 0);
+  EXPECT_EQ(w.size() + static_cast<std::size_t>(cut.removed), n0);
   ASSERT_EQ(w.walls().size(), walls0 + 2);
+  EXPECT_EQ(cut.left_wall, walls0);
   EXPECT_EQ(w.walls()[walls0].label, 6);
   EXPECT_EQ(w.walls()[walls0 + 1].label, 7);
+  EXPECT_EQ(w.walls()[walls0].group, kColumnLeftGroup);
+  EXPECT_EQ(cut.target_left_N, across);
+  // at 1 g the bed pushes sideways with about K0 gamma H^2 / 2 (a few N per metre)
+  EXPECT_GT(cut.target_left_N, 1.0);
+  EXPECT_LT(cut.target_left_N, 50.0);
   for (std::size_t i = 0; i < w.size(); ++i) {
     EXPECT_GE(w.x()[i] - w.radius()[i], -0.015);
     EXPECT_LE(w.x()[i] + w.radius()[i], 0.015);
   }
+  // the servo brings both walls to the mean target force, then stops them
+  ServoOptions so;
+  const long steps = servo_column_walls(w, cut, so, "test");
+  EXPECT_GT(steps, 0);
+  const double target = 0.5 * (cut.target_left_N + cut.target_right_N);
+  for (int g : {kColumnLeftGroup, kColumnRightGroup}) {
+    double fx = 0, fy = 0, ux = 0, uy = 0;
+    w.group_reaction(g, fx, fy);
+    EXPECT_NEAR(std::fabs(fx), target, so.tolerance * target + 1e-9);
+    w.group_displacement(g, ux, uy);
+    EXPECT_EQ(uy, 0.0);  // moved horizontally only
+  }
+  double dl = 0, dr = 0, dy = 0;
+  w.group_displacement(kColumnLeftGroup, dl, dy);
+  w.group_displacement(kColumnRightGroup, dr, dy);
+  EXPECT_GT(dl, 0.0);  // both moved inward, into the gaps the cut left
+  EXPECT_LT(dr, 0.0);
+  const std::uint64_t h = w.state_hash();
+  w.step(50);  // stopped: the walls stay where they are
+  double dl2 = 0;
+  w.group_displacement(kColumnLeftGroup, dl2, dy);
+  EXPECT_EQ(dl2, dl);
+  EXPECT_NE(w.state_hash(), h);
 
   TempDir t("consolidate_column");
   ExperimentConfig c = small_config(t.str());
@@ -170,6 +205,8 @@ TEST(Consolidate, ColumnIsCutAndWalled) {
   const ConsolidateResult r = run_consolidate(c, context(t.str() + "/col"), o);
   EXPECT_EQ(r.disks, static_cast<long>(w.size()));
   EXPECT_EQ(r.column_width_m, 0.03);
+  EXPECT_EQ(r.column_removed, cut.removed);
+  EXPECT_GT(r.column_servo_steps, 0);
   EXPECT_GT(r.levels[1].settlement_m, 0.0);
   // (a column ten disks wide carries its weight in a few chains: the central circle's stress
   // is not checked against gamma N D here)
