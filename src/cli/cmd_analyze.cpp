@@ -10,6 +10,7 @@
 #include "experiment/analyze.h"
 #include "experiment/fault.h"
 #include "experiment/study.h"
+#include "output/json.h"
 
 namespace scarp::cli {
 
@@ -32,6 +33,7 @@ void register_analyze(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto no_figures = std::make_shared<bool>(false);
+  auto compare = std::make_shared<std::string>();
   auto* c = app.add_subcommand(
       "analyze",
       "Analyse saved fault runs: surface metrics, distortion zone, outcrop throw, figures");
@@ -40,7 +42,10 @@ void register_analyze(CLI::App& app) {
       ->required();
   c->add_option("--out", *out, "results folder (overrides output.dir of an experiment file)");
   c->add_flag("--no-figures", *no_figures, "summary.json only");
-  c->callback([path, out, no_figures] {
+  c->add_option("--compare", *compare,
+                "another fault run folder (e.g. at half the speed): the RMS difference of the "
+                "profiles at the common throws");
+  c->callback([path, out, no_figures, compare] {
     namespace fs = std::filesystem;
     const std::string p = *path;
     if (fs::is_directory(p) && fs::exists(p + "/profiles.csv")) {  // one run
@@ -49,6 +54,28 @@ void register_analyze(CLI::App& app) {
       const RunAnalysis a = analyze_fault_run(cfg, p, cfg.output.figures);
       print_run(a);
       std::printf("summary: %s/analysis/summary.json\n", p.c_str());
+      if (!compare->empty()) {
+        const ProfileSet other = read_profiles(*compare);
+        const std::vector<ProfileDifference> d = compare_profiles(a.profiles, other);
+        if (d.empty()) throw InputError(*compare + ": no throw in common with " + p);
+        bool all = true;
+        Json arr = Json::array();
+        for (const ProfileDifference& e : d) {
+          std::printf("  throw %7.3f mm: RMS difference %.4f mm, max %.4f mm over %zu samples%s\n",
+                      e.throw_m * 1e3, e.rms_m * 1e3, e.max_abs_m * 1e3, e.points,
+                      e.within ? "" : "  (above the tolerance)");
+          all = all && e.within;
+          arr.push(Json::object({{"throw_mm", e.throw_m * 1e3}, {"rms_mm", e.rms_m * 1e3},
+                                 {"max_abs_mm", e.max_abs_m * 1e3},
+                                 {"points", static_cast<long>(e.points)}, {"within", e.within}}));
+        }
+        std::printf("profiles %s within %.0f %% of the throw (RMS)\n", all ? "agree" : "differ",
+                    100 * kSpeedTolerance);
+        Json j = Json::object({{"run", p}, {"other", *compare},
+                               {"tolerance_fraction_of_throw", kSpeedTolerance},
+                               {"agree", all}, {"throws", std::move(arr)}});
+        write_json(p + "/analysis/compare.json", j);
+      }
       return;
     }
     ExperimentConfig cfg;

@@ -13,6 +13,8 @@ void register_fault(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();
   auto g = std::make_shared<double>(0.0);
   auto specimen = std::make_shared<std::string>();
+  auto speed = std::make_shared<double>(-1.0);
+  auto suffix = std::make_shared<std::string>();
   auto* c = app.add_subcommand(
       "fault", "Move the hanging-wall block along the fault to the throw, scanning the surface");
   add_common_options(c, *o);
@@ -21,15 +23,23 @@ void register_fault(CLI::App& app) {
   c->add_option("--specimen", *specimen,
                 "bed to fault (default: <out>/consolidate/specimen_<N>g.scarp, else "
                 "<out>/generate/specimen.scarp brought to N g)");
-  c->callback([o, g, specimen] {
+  c->add_option("--speed", *speed,
+                "block speed along the fault, m/s (overrides fault.speed_m_s; 0 = automatic)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--suffix", *suffix,
+                "write into fault-<N>g-<suffix> (e.g. a run at another speed, to compare with "
+                "scarp analyze --compare)");
+  c->callback([o, g, specimen, speed, suffix] {
     Session s(*o, "fault");
+    if (*speed >= 0) s.config.fault.speed_m_s = *speed;
     FaultOptions fo;
     fo.g_level = *g > 0 ? *g : s.config.fault.g_levels.back();
     fo.specimen = *specimen;
-    const FaultResult r = run_fault(s.config, fo, s.context(fault_dir_name(fo.g_level)));
+    const std::string sub = fault_dir_name(fo.g_level) + (suffix->empty() ? "" : "-" + *suffix);
+    const FaultResult r = run_fault(s.config, fo, s.context(sub));
     std::printf("%s: throw %.3f mm at %s g, speed %.4g m/s (inertial number %.3g, %s), %ld "
                 "steps, %.0f s%s\n",
-                fault_dir_name(r.g_level).c_str(), r.final_throw_m * 1e3,
+                sub.c_str(), r.final_throw_m * 1e3,
                 g_label(r.g_level).c_str(), r.speed.speed_m_s, r.speed.inertial_number,
                 r.speed.limit.c_str(), r.steps_fault, r.seconds,
                 r.skipped ? " (finished before)" : "");

@@ -1,6 +1,7 @@
 #include "experiment/analyze.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -89,6 +90,30 @@ ProfileSet read_profiles(const std::string& dir) {
       for (std::size_t k = 0; k < h.size(); ++k) p.throw_m[k] = h[k] * 1e-3;
   }
   return p;
+}
+
+std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b) {
+  std::vector<ProfileDifference> out;
+  for (std::size_t k = 0; k < a.target_m.size(); ++k)
+    for (std::size_t q = 0; q < b.target_m.size(); ++q) {
+      if (std::fabs(a.target_m[k] - b.target_m[q]) > 1e-9) continue;
+      ProfileDifference d;
+      d.throw_m = a.target_m[k];
+      double s2 = 0;
+      for (std::size_t i = 0; i < a.x_m.size(); ++i) {
+        const double v = analysis::interpolate(b.x_m, b.dy_m[q], a.x_m[i]);
+        if (!std::isfinite(v) || !std::isfinite(a.dy_m[k][i])) continue;
+        const double e = a.dy_m[k][i] - v;
+        s2 += e * e;
+        d.max_abs_m = std::max(d.max_abs_m, std::fabs(e));
+        ++d.points;
+      }
+      d.rms_m = d.points ? std::sqrt(s2 / static_cast<double>(d.points)) : kNaN;
+      d.within = d.points > 0 && d.rms_m <= kSpeedTolerance * d.throw_m;
+      out.push_back(d);
+      break;
+    }
+  return out;
 }
 
 ExperimentConfig config_for_run(const std::string& run_dir) {
@@ -206,6 +231,19 @@ plot::Style line_style(std::string label, plot::Color color, double width = 1.4)
   return s;
 }
 
+// "2.5 mm": a length in mm for figure labels.
+std::string throw_text(double m) {
+  std::string s = throw_label(m);
+  return s.substr(0, s.size() - 2) + " mm";
+}
+
+// Capture k's profile smoothed as the metrics smooth it (the raw scan is dominated by the
+// grain-scale bumps of the surface disks).
+std::vector<double> smoothed(const RunAnalysis& a, std::size_t k) {
+  return analysis::smooth(a.profiles.x_m, a.profiles.dy_m[k], a.profiles.x_m,
+                          a.windows.metrics.smoothing_half_width_m);
+}
+
 void draw_measured(plot::Axes& ax, const std::vector<MeasuredProfile>& meas, double throw_m,
                    bool label) {
   for (const MeasuredProfile& m : meas) {
@@ -222,8 +260,9 @@ void fig_profiles(const std::string& stem, const RunAnalysis& a, const Experimen
   plot::Figure fig(640, 380);
   plot::Axes& ax = fig.axes();
   const std::string g = g_label(a.g_level);
+  const std::string sm = " (smoothed over ±" + throw_text(a.windows.metrics.smoothing_half_width_m) + ")";
   ax.title(snapshots_only ? "Surface profiles at the snapshot throws, " + g + " g (cf. Fig. 17)"
-                          : "Surface deformation profiles, " + g + " g (cf. Fig. 8)");
+                          : "Surface deformation profiles, " + g + " g (cf. Fig. 8)" + sm);
   ax.xlabel("x (mm)").ylabel("dy (mm)");
   const auto [x0, x1] = closeup_mm(c);
   ax.xlim(x0, x1);
@@ -237,13 +276,15 @@ void fig_profiles(const std::string& stem, const RunAnalysis& a, const Experimen
     if (snapshots_only && !snap) continue;
     const plot::Color col =
         plot::colormap(plot::Colormap::Viridis, n > 1 ? 0.9 * static_cast<double>(k) / static_cast<double>(n - 1) : 0.0);
-    plot::Style s = line_style(snap ? "h = " + throw_label(t) : "", col, snap ? 1.6 : 0.8);
-    if (snapshots_only) {
-      s.marker = plot::Marker::Circle;
-      s.marker_size = 3;
-      s.hollow = true;
+    const plot::Style s = line_style(snap ? "h = " + throw_text(t) : "", col, snap ? 1.6 : 0.8);
+    if (snapshots_only) {  // the raw scan as symbols under the smoothed line
+      plot::Style raw = line_style("", col.with_alpha(0.6), 0.8);
+      raw.marker = plot::Marker::Circle;
+      raw.marker_size = 2.5;
+      raw.hollow = true;
+      ax.scatter(mm(a.profiles.x_m), mm(a.profiles.dy_m[k]), raw);
     }
-    ax.line(mm(a.profiles.x_m), mm(a.profiles.dy_m[k]), s);
+    ax.line(mm(a.profiles.x_m), mm(smoothed(a, k)), s);
     if (snap) {
       const bool before = labelled_meas;
       for (const MeasuredProfile& m : a.measured_profiles)
@@ -263,7 +304,7 @@ void fig_markers(const std::string& stem, const RunAnalysis& a, const Matched& m
   const double ymax = (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10;
   plot::Figure fig(820, 0);
   plot::Axes& ax = fig.axes();
-  ax.title("Marker layers after h = " + throw_label(a.final_throw_m) + " at " +
+  ax.title("Marker layers after h = " + throw_text(a.final_throw_m) + " at " +
            g_label(a.g_level) + " g, with the major distortion zone (cf. Figs. 18, 19)");
   ax.xlabel("x (mm)").ylabel("y (mm)").equal_aspect().grid(false);
   ax.xlim(x0, x1).ylim(-5, ymax);
@@ -306,9 +347,16 @@ void fig_markers(const std::string& stem, const RunAnalysis& a, const Matched& m
 }
 
 // Disks coloured by a value (shear strain, rotation).
+using WallLines = std::vector<std::array<double, 4>>;
+WallLines wall_lines_mm(const World& w) {
+  WallLines out;
+  for (const Wall& wl : w.walls()) out.push_back({wl.ax * 1e3, wl.ay * 1e3, wl.bx * 1e3, wl.by * 1e3});
+  return out;
+}
+
 void fig_disk_values(const std::string& stem, const std::string& title, const Matched& m,
                      const std::vector<double>& value, const std::string& label, bool signed_,
-                     const ExperimentConfig& c) {
+                     const ExperimentConfig& c, const WallLines& walls_mm) {
   const auto [x0, x1] = closeup_mm(c);
   const double ymax = (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10;
   plot::Figure fig(820, 0);
@@ -337,6 +385,10 @@ void fig_disk_values(const std::string& stem, const std::string& title, const Ma
   }
   d.colorbar_label = label;
   ax.disks(std::move(d));
+  for (const auto& [xa, ya, xb, yb] : walls_mm) {
+    const double xs[2] = {xa, xb}, ys[2] = {ya, yb};
+    ax.line(xs, ys, line_style("", plot::Color::gray(0.2), 2.0));
+  }
   plot::save(fig, stem);
 }
 
@@ -486,7 +538,7 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   const std::vector<double> scan_x = analysis::uniform_samples(
       c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
   {
-    const analysis::SurfaceScan s0 = analysis::scan_surface(m.x0, m.y0, m.r, scan_x);
+    const analysis::SurfaceScan s0 = analysis::scan_surface(m.x0, m.y0, m.r, scan_x, scan_options(w0));
     const std::vector<std::size_t> top = analysis::surface_disks(s0);
     const analysis::HorizontalStrain hs = analysis::horizontal_strain(
         m.x0, m.x1, scan_x, win.metrics.smoothing_half_width_m, top);
@@ -547,13 +599,13 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
     fig_markers(out + "/fig19_markers_zone", a, m, w1, c);
     const auto [x0, x1] = closeup_mm(c);
     draw_bed(out + "/bed_layers", w1,
-             "Faulted bed at " + g + " g, h = " + throw_label(a.final_throw_m) +
+             "Faulted bed at " + g + " g, h = " + throw_text(a.final_throw_m) +
                  ", coloured by marker layer",
              {x0, x1});
     fig_disk_values(out + "/bed_shear_strain", "Shear strain since the start of faulting, " + g + " g",
-                    m, shear, "shear strain", false, c);
+                    m, shear, "shear strain", false, c, wall_lines_mm(w1));
     fig_disk_values(out + "/bed_rotation", "Disk rotation since the start of faulting, " + g + " g",
-                    m, rot, "rotation (°)", true, c);
+                    m, rot, "rotation (°)", true, c, wall_lines_mm(w1));
     if (!a.reaction_throw_m.empty()) fig_reaction(out + "/reaction", a);
     if (!a.metrics.empty()) fig_metrics(out + "/surface_metrics", a);
     a.figures = {"analysis/fig8_profiles", "analysis/fig17_profiles_snapshots",
@@ -718,8 +770,8 @@ StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) 
         if (!snap) continue;
         const plot::Color col = plot::colormap(
             plot::Colormap::Viridis, K > 1 ? 0.9 * static_cast<double>(k) / static_cast<double>(K - 1) : 0.0);
-        ax.line(mm(a.profiles.x_m), mm(a.profiles.dy_m[k]),
-                line_style(p == 0 ? "h = " + throw_label(t) : "", col));
+        ax.line(mm(a.profiles.x_m), mm(smoothed(a, k)),
+                line_style(p == 0 ? "h = " + throw_text(t) : "", col));
         std::vector<MeasuredProfile> mine;
         for (const MeasuredProfile& mp : meas)
           if (std::fabs(mp.g_level - a.g_level) < 1e-6) mine.push_back(mp);

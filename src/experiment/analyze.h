@@ -63,6 +63,19 @@ struct MeasuredComparison {
   std::size_t points = 0;
 };
 
+// The difference between two runs' profiles at the throws both captured (b interpolated onto
+// a's samples), e.g. a run and one at half the speed: the check that the faulting is
+// quasi-static (MODEL.md section 5).  [decision] The runs agree when every RMS difference is at
+// most kSpeedTolerance x the throw.
+inline constexpr double kSpeedTolerance = 0.05;
+struct ProfileDifference {
+  double throw_m = 0;
+  double rms_m = 0, max_abs_m = 0;
+  std::size_t points = 0;
+  bool within = false;  // rms <= kSpeedTolerance x throw
+};
+std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b);
+
 struct RunAnalysis {
   std::string dir;
   double g_level = 0;

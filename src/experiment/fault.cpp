@@ -120,6 +120,13 @@ SpeedChoice choose_fault_speed(const ExperimentConfig& c, const World& w, double
   return s;
 }
 
+analysis::ScanOptions scan_options(const World& w) {
+  analysis::ScanOptions o;
+  for (double r : w.radius()) o.probe_radius_m = std::max(o.probe_radius_m, r);
+  o.probe_radius_m *= kScanProbeRadii;
+  return o;
+}
+
 std::string find_fault_bed(const std::string& root, double g) {
   const std::string cons = root + "/consolidate/specimen_" + g_label(g) + "g.scarp";
   if (fs::exists(cons)) return cons;
@@ -153,6 +160,7 @@ struct FaultProgress {
   double from_g = 1;      // the g-level of the bed it started from
   std::size_t level = 0;  // phase 1: index of the g-level being settled
   bool started = false;   // faulting has started (initial.scarp written, speed chosen)
+  long check_every = 0;   // steps between checks
   long steps_settle = 0;
   long start_step = 0;    // the step faulting started at
   double start_time = 0;  // the world's time then
@@ -164,7 +172,8 @@ std::string encode_progress(const FaultProgress& p) {
   std::ostringstream o;
   o << "fault-progress 1\n";
   o << "phase " << p.phase << "\nfrom_g " << num(p.from_g) << "\nstarted " << (p.started ? 1 : 0)
-    << "\nlevel " << p.level << "\nsteps_settle " << p.steps_settle
+    << "\ncheck_every " << p.check_every << "\nlevel " << p.level
+    << "\nsteps_settle " << p.steps_settle
     << "\nstart_step " << p.start_step << "\nstart_time " << num(p.start_time) << "\n";
   o << "speed " << num(p.speed.speed_m_s) << " " << num(p.speed.inertial_number) << " "
     << num(p.speed.mean_stress_Pa) << " " << num(p.speed.shear_rate_1_s) << " "
@@ -196,6 +205,7 @@ FaultProgress decode_progress(std::istream& in, const std::string& where) {
       else if (key == "from_g") { std::string v; l >> v; p.from_g = parse_double(v); }
       else if (key == "started") { int v = 0; l >> v; p.started = v != 0; }
       else if (key == "level") l >> p.level;
+      else if (key == "check_every") l >> p.check_every;
       else if (key == "steps_settle") l >> p.steps_settle;
       else if (key == "start_step") l >> p.start_step;
       else if (key == "start_time") { std::string v; l >> v; p.start_time = parse_double(v); }
@@ -474,12 +484,15 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   w.set_threads(c.threads);
   r.disks = static_cast<long>(w.size());
 
-  // checks at absolute multiples of this many steps
-  long check_every = o.check_every > 0 ? o.check_every : 200;
-  if (o.check_every <= 0 && c.contact.stiffness_refresh_s > 0) {
-    World probe = w;
-    check_every = std::max(1L, std::lround(c.contact.stiffness_refresh_s / probe.dt()));
+  // checks at absolute multiples of this many steps (fixed at the start: saved in the payload)
+  if (p.check_every <= 0) {
+    p.check_every = o.check_every > 0 ? o.check_every : 200;
+    if (o.check_every <= 0 && c.contact.stiffness_refresh_s > 0) {
+      World probe = w;  // dt() may refresh the time step: on a copy
+      p.check_every = std::max(1L, std::lround(c.contact.stiffness_refresh_s / probe.dt()));
+    }
   }
+  const long check_every = p.check_every;
   r.check_every = check_every;
 
   const double slip = c.fault.throw_m / std::fabs(uy);
@@ -571,7 +584,9 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   r.start_step = p.start_step;
 
   const World w0 = load_specimen(ctx.dir + "/initial.scarp");
-  const analysis::SurfaceScan s0 = analysis::scan_surface(w0.x(), w0.y(), w0.radius(), scan_x);
+  const analysis::ScanOptions scan_opt = scan_options(w0);
+  const analysis::SurfaceScan s0 =
+      analysis::scan_surface(w0.x(), w0.y(), w0.radius(), scan_x, scan_opt);
 
   const double v = p.speed.speed_m_s;
   w.set_group_velocity(kBlockGroup, v * ux, v * uy);
@@ -588,7 +603,8 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     cap.step = w.step_count();
     cap.snapshot = plan[k].snapshot;
     w.group_reaction(kBlockGroup, cap.fx_N_per_m, cap.fy_N_per_m);
-    const analysis::SurfaceScan s = analysis::scan_surface(w.x(), w.y(), w.radius(), scan_x);
+    const analysis::SurfaceScan s =
+        analysis::scan_surface(w.x(), w.y(), w.radius(), scan_x, scan_opt);
     cap.dy_m = analysis::surface_change(s, s0);
     const std::string lab = throw_label(cap.target_m);
     write_markers(ctx.dir + "/markers_" + lab + ".csv", w0, w);

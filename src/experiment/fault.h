@@ -26,7 +26,8 @@
 // Files in <output.dir>/fault-<N>g/ (keys and columns in docs/outputs.md):
 //   initial.scarp                 the bed at N g just before faulting
 //   specimen.scarp                the faulted bed at the final throw
-//   profiles.csv                  x_mm, dy_mm_at_<throw> for every capture
+//   profiles.csv                  x_mm, dy_mm_at_<throw> for every capture (scan probe of
+//                                 kScanProbeRadii largest radii)
 //   reaction.csv                  throw_mm, fx_N_per_m, fy_N_per_m (force of the sand on the block)
 //   markers_<throw>.csv           the marker disks at every capture (and markers_0mm.csv)
 //   particles_<throw>.{vtp,csv}   at the snapshot throws (and particles_0mm), particles.pvd
@@ -37,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/surface.h"
 #include "config/experiment.h"
 #include "experiment/consolidate.h"
 #include "experiment/stage.h"
@@ -48,6 +50,11 @@ class World;
 inline constexpr double kMaxAutoSpeed = 0.1;       // m/s, cap of the automatic speed
 inline constexpr double kMaxStepFraction = 1e-3;   // block motion per step / smallest diameter
 inline constexpr double kBandWidthDiameters = 10;  // shear band width for the inertial number
+// The surface scan's probe radius, in largest disk radii (analysis/surface.h): [decision] the
+// centrifuge's laser sees a surface of grains 20 times smaller than the disks, i.e. a smooth
+// one; a probe one disk radius wide bridges the dips between the surface disks (it halves the
+// grain-scale noise of the profiles) without smoothing the scarp, which is wider.
+inline constexpr double kScanProbeRadii = 1.0;
 
 struct FaultOptions {
   double g_level = 80;
@@ -113,6 +120,9 @@ struct CapturePlan {
   bool snapshot = false;
 };
 std::vector<CapturePlan> capture_plan(const FaultConfig& f);
+
+// The scan options of the surface profiles for a bed (the probe of kScanProbeRadii).
+analysis::ScanOptions scan_options(const World& w);
 
 // The automatic (or configured) speed for a bed in the world at g-level N.
 SpeedChoice choose_fault_speed(const ExperimentConfig& c, const World& w, double g_level);

@@ -119,3 +119,29 @@ TEST(Analyze, NotARunIsAnInputError) {
   const ExperimentConfig c = tiny_config(t.str());
   EXPECT_THROW(analyze_fault_run(c, t.str(), false), InputError);
 }
+
+TEST(Analyze, CompareProfilesAtCommonThrows) {
+  ProfileSet a, b;
+  for (int i = 0; i <= 100; ++i) a.x_m.push_back(-0.05 + 0.001 * i);
+  for (int i = 0; i <= 50; ++i) b.x_m.push_back(-0.05 + 0.002 * i);
+  a.target_m = {0.001, 0.002};
+  b.target_m = {0.002, 0.003};
+  for (double t : a.target_m) {
+    std::vector<double> dy;
+    for (double x : a.x_m) dy.push_back(x < 0 ? t : 0.0);
+    a.dy_m.push_back(dy);
+  }
+  for (double t : b.target_m) {
+    std::vector<double> dy;
+    for (double x : b.x_m) dy.push_back((x < 0 ? t : 0.0) + 1e-5);
+    b.dy_m.push_back(dy);
+  }
+  const std::vector<ProfileDifference> d = compare_profiles(a, b);
+  ASSERT_EQ(d.size(), 1u);  // only 2 mm is common
+  EXPECT_NEAR(d[0].throw_m, 0.002, 1e-15);
+  EXPECT_EQ(d[0].points, a.x_m.size());
+  // b is 0.01 mm higher everywhere, plus the interpolated step at x = 0 (one sample off)
+  EXPECT_GT(d[0].rms_m, 0.99e-5);
+  EXPECT_LT(d[0].rms_m, 2.5e-4);
+  EXPECT_TRUE(d[0].within);
+}
