@@ -304,6 +304,7 @@ void write_done(const std::string& path, const FaultResult& r) {
     << kv_line("simulated_time_s", r.simulated_time_s) << kv_line("seconds", r.seconds)
     << kv_line("check_every", r.check_every)
     << kv_line("state_hash", std::to_string(r.state_hash))
+    << kv_line("fingerprint", r.fingerprint)
     << kv_line("speed_m_s", r.speed.speed_m_s)
     << kv_line("inertial_number", r.speed.inertial_number)
     << kv_line("mean_stress_Pa", r.speed.mean_stress_Pa)
@@ -374,9 +375,17 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
 
 }  // namespace
 
-bool fault_finished(const std::string& dir) {
-  return fs::exists(dir + "/fault.done") && fs::exists(dir + "/specimen.scarp") &&
-         fs::exists(dir + "/profiles.csv");
+bool fault_finished(const std::string& dir, const std::string& fp) {
+  if (!(fs::exists(dir + "/fault.done") && fs::exists(dir + "/specimen.scarp") &&
+        fs::exists(dir + "/profiles.csv")))
+    return false;
+  if (fp.empty()) return true;
+  try {
+    const std::string made_by = read_fault_result(dir).fingerprint;
+    return made_by.empty() || made_by == fp;
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 FaultResult read_fault_result(const std::string& dir) {
@@ -429,6 +438,7 @@ FaultResult read_fault_result(const std::string& dir) {
   r.speed.band_width_m = d("band_width_m");
   r.speed.automatic = d("speed_automatic") != 0;
   r.speed.limit = s("speed_limit");
+  r.fingerprint = s("fingerprint");
   return r;
 }
 
@@ -437,10 +447,15 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   fs::create_directories(ctx.dir);
   const double N = o.g_level;
   const std::string stage = fault_dir_name(N);
-  if (fault_finished(ctx.dir) && o.specimen.empty()) {
+  const std::string fp = fingerprint(c);
+  if (fault_finished(ctx.dir, fp) && o.specimen.empty()) {
     FaultResult r = read_fault_result(ctx.dir);
     ctx.event(stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
     return r;
+  }
+  if (fs::exists(ctx.dir + "/fault.done")) {  // another experiment's run, or a forced rerun
+    fs::remove(ctx.dir + "/fault.done");
+    ctx.event(stage, "the finished run in " + ctx.dir + " is not this experiment's: rerunning");
   }
   const DepthStiffness law = depth_stiffness_from(c.contact);
   double ux = 0, uy = 0;
@@ -448,7 +463,6 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   const std::vector<CapturePlan> plan = capture_plan(c.fault);
   const std::vector<double> scan_x =
       analysis::uniform_samples(c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
-  const std::string fp = fingerprint(c);
 
   FaultResult r;
   r.g_level = N;
@@ -647,6 +661,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   r.steps_fault = r.end_step - r.start_step;
   r.simulated_time_s = w.time() - p.start_time;
   r.state_hash = w.state_hash();
+  r.fingerprint = fp;
 
   {  // profiles.csv: rows where every capture has a value (no gap)
     std::vector<std::string> cols = {"x_mm"};

@@ -102,6 +102,7 @@ struct FaultResult {
   double seconds = 0;           // wall time of this call
   long check_every = 200;
   std::uint64_t state_hash = 0; // World::state_hash() at the end (determinism)
+  std::string fingerprint;      // of the experiment that made it
   std::vector<double> scan_x_m;
   std::vector<FaultCapture> captures;
 };
@@ -135,6 +136,9 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
 // The result of a finished run read back from its fault.done (skipped = true); InputError if
 // the folder holds no finished run.
 FaultResult read_fault_result(const std::string& dir);
-bool fault_finished(const std::string& dir);
+// The folder holds a finished run (fault.done, specimen.scarp, profiles.csv) and, when
+// `fingerprint` is given, one made by that experiment (a run without a recorded fingerprint
+// counts as the same).
+bool fault_finished(const std::string& dir, const std::string& fingerprint = "");
 
 }  // namespace scarp

@@ -27,6 +27,19 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// A stage folder the study finished records the experiment's fingerprint; a finished stage is
+// reused only when that matches (or when none is recorded: the stage was run on its own).
+const char* kStageFingerprint = "/study.fingerprint";
+bool same_experiment(const std::string& dir, const std::string& fp) {
+  if (!fs::exists(dir + kStageFingerprint)) return true;
+  std::string s = read_file(dir + kStageFingerprint);
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s == fp;
+}
+void mark_done(const std::string& dir, const std::string& fp) {
+  write_file_atomic(dir + kStageFingerprint, fp + "\n");
+}
+
 StageContext sub_context(const StageContext& base, const std::string& sub) {
   StageContext c = base;
   c.dir = base.dir + "/" + sub;
@@ -64,6 +77,7 @@ GenerateResult read_generate_result(const ExperimentConfig& c, const std::string
 StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   const double t0 = now_s();
   StudyResult r;
+  const std::string fp = fingerprint(c);
   const std::size_t nstages =
       2 + (c.calibration.enabled ? 1 : 0) + c.fault.g_levels.size() + 1;
   std::size_t stage_no = 0;
@@ -74,35 +88,38 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
 
   // 1. the bed
   const std::string gdir = base.dir + "/generate";
-  if (generate_finished(gdir)) {
+  if (generate_finished(gdir) && same_experiment(gdir, fp)) {
     announce("generate (finished before: reusing " + gdir + "/specimen.scarp)");
     r.generate = read_generate_result(c, gdir);
     r.generate_reused = true;
   } else {
     announce("generate");
     r.generate = run_generate(c, sub_context(base, "generate"));
+    mark_done(gdir, fp);
   }
 
   // 2. self-weight consolidation through consolidation.g_levels (a bed saved at each level)
   const std::string cdir = base.dir + "/consolidate";
-  if (consolidate_finished(cdir)) {
+  if (consolidate_finished(cdir) && same_experiment(cdir, fp)) {
     announce("consolidate (finished before)");
     r.consolidate_reused = true;
   } else {
     announce("consolidate");
     r.consolidate = run_consolidate(c, sub_context(base, "consolidate"));
     r.consolidate_ran = true;
+    mark_done(cdir, fp);
   }
 
   // 3. the stiffness calibration, when asked for
   if (c.calibration.enabled) {
     const std::string kdir = base.dir + "/calibrate";
-    if (fs::exists(kdir + "/summary.json") && !fs::exists(kdir + "/calibrate.ckpt")) {
+    if (fs::exists(kdir + "/summary.json") && same_experiment(kdir, fp)) {
       announce("calibrate (finished before)");
     } else {
       announce("calibrate");
       r.calibrate = run_calibrate(c, sub_context(base, "calibrate"));
       r.calibrate_ran = true;
+      mark_done(kdir, fp);
     }
   }
 
@@ -112,7 +129,7 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   for (double g : gs) {
     const std::string sub = fault_dir_name(g);
     const std::string dir = base.dir + "/" + sub;
-    if (fault_finished(dir)) {
+    if (fault_finished(dir, fp)) {
       announce(sub + " (finished before)");
       r.faults.push_back(read_fault_result(dir));
       continue;

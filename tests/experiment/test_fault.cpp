@@ -3,6 +3,10 @@
 // rises about the throw, a normal-sense run moves the block down, and a run killed after any
 // checkpoint resumes bit-identically.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
 
 #include <cmath>
 #include <filesystem>
@@ -11,6 +15,7 @@
 #include <stdexcept>
 
 #include "analysis/bulk.h"
+#include "config/experiment_toml.h"
 #include "engine/world.h"
 #include "experiment/container.h"
 #include "experiment/fault.h"
@@ -304,4 +309,48 @@ TEST(FaultStage, NoBedIsAnInputError) {
   o.g_level = 1;
   StageContext ctx = context_for(t.str() + "/fault-1g");
   EXPECT_THROW(run_fault(c, o, ctx), InputError);
+}
+
+TEST(FaultStage, AFinishedRunOfAnotherExperimentIsRedone) {
+  TempDir t("fault_other");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.throw_m = 0.001;
+  c.fault.snapshot_throws_m = {};
+  const std::string dir = t.str() + "/fault-1g";
+  const FaultResult a = fault_tiny(c, 1.0, dir);
+  EXPECT_TRUE(fault_finished(dir, fingerprint(c)));
+  c.fault.throw_m = 0.002;  // another experiment in the same folder (a forced run)
+  EXPECT_FALSE(fault_finished(dir, fingerprint(c)));
+  const FaultResult b = fault_tiny(c, 1.0, dir);
+  EXPECT_FALSE(b.skipped);
+  EXPECT_NEAR(b.final_throw_m, 0.002, 1e-6);
+  EXPECT_TRUE(fault_finished(dir, fingerprint(c)));
+}
+
+TEST(Examples, LoadWithTheStrictLoader) {
+  for (const char* f : {"default.toml", "full-study.toml"}) {
+    const std::string path = std::string(SCARP_SOURCE_DIR) + "/examples/" + f;
+    ExperimentConfig c;
+    ASSERT_NO_THROW(c = load_experiment(path)) << f;
+    EXPECT_EQ(c.fault.throw_m, 0.050) << f;
+    EXPECT_EQ(c.fault.dip_deg, 60.0) << f;
+    EXPECT_EQ(c.specimen.height_m, 0.200) << f;
+    EXPECT_EQ(c.fault.g_levels.back(), 80.0) << f;
+  }
+  // the full study is the paper's: every table at its default (the fingerprint of the defaults)
+  ExperimentConfig full = load_experiment(std::string(SCARP_SOURCE_DIR) + "/examples/full-study.toml");
+  EXPECT_EQ(fingerprint(full), fingerprint(ExperimentConfig{}));
+}
+
+TEST(FaultCli, NoBedIsOneLineError) {
+  TempDir t("fault_cli");
+  const std::string toml = t.str() + "/e.toml";
+  write_file_atomic(toml, "[output]\ndir = \"" + t.str() + "/out\"\n");
+  const std::string err = t.str() + "/err.txt";
+  const std::string cmd = std::string(SCARP_BINARY) + " fault " + toml + " --g 80 --quiet 2>" + err;
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string e = read_file(err);
+  EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
+  EXPECT_NE(e.find("scarp generate"), std::string::npos) << e;
 }

@@ -1,0 +1,49 @@
+// `scarp run` as a library call on a tiny study: generate, consolidate, fault, analyse and the
+// report; a rerun reuses every finished stage.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "experiment/study.h"
+#include "fault_bed.h"
+#include "io/atomic_file.h"
+
+using namespace scarp;
+using namespace scarp::fault_test;
+
+TEST(FaultStudy, RunsEveryStageThenReusesThem) {
+  TempDir t("fault_study");
+  ExperimentConfig c = tiny_config(t.str());
+  c.specimen.layers = 3;
+  c.specimen.disks_per_layer = 120;
+  c.consolidation.g_levels = {1, 4};
+  c.fault.g_levels = {4};
+  c.fault.throw_m = 0.002;
+  c.fault.snapshot_throws_m = {};
+  c.output.figures = true;
+  StageContext base;
+  base.dir = t.str();
+  base.checkpoint_every_s = 1e9;
+  const StudyResult r = run_study(c, base);
+  EXPECT_FALSE(r.generate_reused);
+  EXPECT_TRUE(r.consolidate_ran);
+  ASSERT_EQ(r.faults.size(), 1u);
+  EXPECT_FALSE(r.faults[0].skipped);
+  // the fault stage started from the consolidated bed at 4 g: nothing to settle
+  EXPECT_EQ(r.faults[0].steps_settle, 0);
+  EXPECT_NE(r.faults[0].bed.find("consolidate/specimen_4g.scarp"), std::string::npos);
+  ASSERT_EQ(r.analysis.runs.size(), 1u);
+  EXPECT_TRUE(fs::exists(t.str() + "/report.html"));
+  EXPECT_TRUE(fs::exists(t.str() + "/fault-4g/analysis/summary.json"));
+  EXPECT_TRUE(fs::exists(t.str() + "/analyze/summary.json"));
+  const std::string html = read_file(t.str() + "/report.html");
+  for (const char* s : {"Specimen", "Faulting", "Against the paper", "Configuration", "4 g"})
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+
+  const StudyResult again = run_study(c, base);
+  EXPECT_TRUE(again.generate_reused);
+  EXPECT_TRUE(again.consolidate_reused);
+  ASSERT_EQ(again.faults.size(), 1u);
+  EXPECT_TRUE(again.faults[0].skipped);
+  EXPECT_EQ(again.faults[0].state_hash, r.faults[0].state_hash);
+}
