@@ -24,6 +24,11 @@ struct SpecimenConfig {            // [specimen]  (MODEL.md sections 3, 4, 6)
   // fraction of 0.846, which a bed settled with mu = 0.73 cannot reach (about 0.78); the working
   // friction is restored after trimming, before the second settling.
   double deposition_friction = 0.0;       // disk-disk friction while settling (lower = denser)
+  // Local damping while the deposited layers fall and settle (the paper's 0.7 throughout by
+  // default).  Under 0.7 the loose layers sediment like a viscous suspension (~0.1 m/s, several
+  // simulated seconds for the 1 m stack); a low value lets them fall freely and land in a
+  // fraction of that.  contact.local_damping is restored after trimming.
+  double deposition_damping = 0.7;
   double settle_ratio = 0.01;             // "equilibrium": unbalanced-force ratio below this
   long settle_max_steps = 2000000;        // give up (an error) after this many steps
   double marker_spacing_m = 0.020;        // marker layers at 20, 40, ..., 200 mm

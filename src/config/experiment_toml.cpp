@@ -77,6 +77,7 @@ void for_each_field(C& c, V&& v) {
   v("specimen", "density_kg_m3", s.density_kg_m3, positive("kg/m^3"));
   v("specimen", "target_unit_weight_kN_m3", s.target_unit_weight_kN_m3, nonneg("kN/m^3"));
   v("specimen", "deposition_friction", s.deposition_friction, nonneg(""));
+  v("specimen", "deposition_damping", s.deposition_damping, Rule{.lo = 0, .hi = 1, .hi_open = true});
   v("specimen", "settle_ratio", s.settle_ratio, Rule{.lo = 0, .hi = 1, .lo_open = true});
   v("specimen", "settle_max_steps", s.settle_max_steps, at_least(1));
   v("specimen", "marker_spacing_m", s.marker_spacing_m, positive("m"));

@@ -154,7 +154,7 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
     mat.kn = law.kn0;
     mat.ks = law.kn0 / law.kn_over_ks;
     mat.mu = sp.deposition_friction;
-    mat.alpha = c.contact.local_damping;
+    mat.alpha = sp.deposition_damping;
     std::mt19937_64 rng(sp.seed);
     const std::vector<long> counts = counts_for(sp.disks_per_layer, sp.count_fractions);
     for (int layer = 0; layer < sp.layers; ++layer)
@@ -191,7 +191,10 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
     std::vector<char> cut(w.size(), 0);
     for (std::size_t i = 0; i < w.size(); ++i) cut[i] = w.y()[i] > sp.height_m;
     w.remove_balls(cut);
-    for (std::size_t i = 0; i < w.size(); ++i) w.set_ball_friction(i, c.contact.friction);
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      w.set_ball_friction(i, c.contact.friction);
+      w.set_ball_damping(i, c.contact.local_damping);
+    }
     apply_depth_stiffness(w, law);
     phase = 2;
     ckpt.maybe([&] {
