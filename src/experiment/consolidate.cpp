@@ -138,9 +138,9 @@ std::vector<double> fields(const LevelResult& r) {
           r.sigma_mid_kPa, r.M_kPa,            r.M_sigma_kPa,      r.M_eq2_kPa,
           r.M_secant_kPa,  r.K0,               r.stress_error_rel, r.stress_error_kPa,
           r.unit_weight_kN_m3, r.solid_fraction, r.ratio,          static_cast<double>(r.steps),
-          r.seconds,       r.marker_y_m,       r.settlement_marker_m};
+          r.seconds,       r.marker_y_m,       r.settlement_marker_m, r.M_marker_kPa};
 }
-constexpr std::size_t kRecordFields = 19;
+constexpr std::size_t kRecordFields = 20;
 
 LevelResult from_fields(const std::vector<double>& f) {
   LevelResult r;
@@ -152,6 +152,7 @@ LevelResult from_fields(const std::vector<double>& f) {
   r.seconds = f[16];
   r.marker_y_m = f[17];
   r.settlement_marker_m = f[18];
+  r.M_marker_kPa = f[19];
   return r;
 }
 
@@ -327,9 +328,20 @@ std::vector<double> col(const std::vector<LevelResult>& L, double LevelResult::*
   return v;
 }
 
+// For the CSV (finite numbers only): an undefined value (the moduli at the first level, no
+// increment yet; K0 without a circle deep enough) is written as 0.
+std::vector<double> finite(std::vector<double> v) {
+  for (double& x : v)
+    if (!std::isfinite(x)) x = 0.0;
+  return v;
+}
+
+// CSV files hold finite numbers only (docs/outputs.md): circles without contacts are left out.
 void write_profile_csv(const std::string& path, const std::vector<StressSample>& s) {
   std::vector<double> d, sv, sh, g, k0, y, tau, nc;
   for (const StressSample& p : s) {
+    if (!std::isfinite(p.K0) || !std::isfinite(p.sigma_v_kPa) || !std::isfinite(p.sigma_h_kPa))
+      continue;
     d.push_back(p.depth_m * 1e3);
     sv.push_back(p.sigma_v_kPa);
     sh.push_back(p.sigma_h_kPa);
@@ -352,15 +364,17 @@ void write_level_csv(const std::string& path, const std::vector<LevelResult>& L)
             {"g_level", "settlement_mm", "measured_eq2_mm", "surface_mm", "M_kPa", "sigma_mid_kPa",
              "K0", "steps", "seconds", "M_sigma_kPa", "M_eq2_kPa", "M_secant_kPa",
              "stress_error_rel", "unit_weight_kN_m3", "solid_fraction", "unbalanced_ratio",
-             "settlement_marker_mm"},
+             "settlement_marker_mm", "M_marker_kPa"},
             {col(L, &LevelResult::g_level), col(L, &LevelResult::settlement_m, 1e3),
              col(L, &LevelResult::measured_m, 1e3), col(L, &LevelResult::surface_m, 1e3),
-             col(L, &LevelResult::M_kPa), col(L, &LevelResult::sigma_mid_kPa),
-             col(L, &LevelResult::K0), steps, col(L, &LevelResult::seconds),
-             col(L, &LevelResult::M_sigma_kPa), col(L, &LevelResult::M_eq2_kPa),
-             col(L, &LevelResult::M_secant_kPa), col(L, &LevelResult::stress_error_rel),
+             finite(col(L, &LevelResult::M_kPa)), col(L, &LevelResult::sigma_mid_kPa),
+             finite(col(L, &LevelResult::K0)), steps, col(L, &LevelResult::seconds),
+             finite(col(L, &LevelResult::M_sigma_kPa)), finite(col(L, &LevelResult::M_eq2_kPa)),
+             finite(col(L, &LevelResult::M_secant_kPa)),
+             finite(col(L, &LevelResult::stress_error_rel)),
              col(L, &LevelResult::unit_weight_kN_m3), col(L, &LevelResult::solid_fraction),
-             col(L, &LevelResult::ratio), col(L, &LevelResult::settlement_marker_m, 1e3)});
+             col(L, &LevelResult::ratio), finite(col(L, &LevelResult::settlement_marker_m, 1e3)),
+             finite(col(L, &LevelResult::M_marker_kPa))});
 }
 
 plot::Style style(const std::string& label, plot::Marker mk, plot::Dash dash = plot::Dash::Solid,
@@ -404,13 +418,16 @@ void draw_settlement(const std::string& stem, const ConsolidateResult& r) {
 }
 
 void draw_modulus(const std::string& stem, const ConsolidateResult& r) {
-  std::vector<double> s, m, me;
+  std::vector<double> s, m, me, mm;
   double lo = 1e300, hi = 0;
+  bool markers = false;
   for (std::size_t k = 1; k < r.levels.size(); ++k) {
     const LevelResult& L = r.levels[k];
     s.push_back(L.M_sigma_kPa);
     m.push_back(L.M_kPa);
     me.push_back(L.M_eq2_kPa);
+    mm.push_back(L.M_marker_kPa);
+    markers = markers || std::isfinite(L.M_marker_kPa);
     lo = std::min(lo, L.M_sigma_kPa);
     hi = std::max(hi, L.M_sigma_kPa);
   }
@@ -437,7 +454,10 @@ void draw_modulus(const std::string& stem, const ConsolidateResult& r) {
                         plot::Dash::Dotted, plot::Color::gray(0.25)));
   ax.scatter(s, me, style("Eq. 2 curve, between g-levels", plot::Marker::Square,
                           plot::Dash::Solid, plot::Color::gray(0.45), true));
-  ax.scatter(s, m, style("DEM, between g-levels", plot::Marker::Circle));
+  ax.scatter(s, m, style("DEM surface, between g-levels", plot::Marker::Circle));
+  if (markers)
+    ax.scatter(s, mm, style("DEM top marker layer", plot::Marker::Diamond, plot::Dash::Solid, {},
+                            true));
   ax.legend(plot::Loc::LowerRight);
   plot::save(fig, stem);
 }
@@ -519,6 +539,7 @@ void write_summary(const std::string& path, const ExperimentConfig& c, const Con
   j.set("M_sigma_kPa", numbers(col(L, &LevelResult::M_sigma_kPa)));
   j.set("M_eq2_kPa", numbers(col(L, &LevelResult::M_eq2_kPa)));
   j.set("M_secant_kPa", numbers(col(L, &LevelResult::M_secant_kPa)));
+  j.set("M_marker_kPa", numbers(col(L, &LevelResult::M_marker_kPa)));
   j.set("modulus_fit_B_kPa", r.modulus_fit.B_kPa);
   j.set("modulus_fit_m", r.modulus_fit.m);
   j.set("eq2_modulus_fit_B_kPa", r.eq2_modulus_fit.B_kPa);
@@ -667,7 +688,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     L.measured_m = analysis::eq2_settlement_relative_m(g, G, H, r.eq2_B_kPa, r.eq2_m,
                                                        cc.g_levels.front());
     L.sigma_mid_kPa = analysis::overburden_kPa(G, g, 0.5 * H);
-    L.M_kPa = L.M_sigma_kPa = L.M_eq2_kPa = L.M_secant_kPa = kNaN;
+    L.M_kPa = L.M_sigma_kPa = L.M_eq2_kPa = L.M_secant_kPa = L.M_marker_kPa = kNaN;
     if (!p.records.empty()) {
       const LevelResult& prev = p.records.back();
       const LevelResult& first = p.records.front();
@@ -675,6 +696,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
       L.M_sigma_kPa = 0.5 * (L.sigma_mid_kPa + prev.sigma_mid_kPa);
       L.M_kPa = ds / ((L.settlement_m - prev.settlement_m) / H);
       L.M_eq2_kPa = ds / ((L.measured_m - prev.measured_m) / H);
+      L.M_marker_kPa = ds / ((L.settlement_marker_m - prev.settlement_marker_m) / H);
       L.M_secant_kPa = (L.sigma_mid_kPa - first.sigma_mid_kPa) / (L.settlement_m / H);
     }
     L.unit_weight_kN_m3 = bm.unit_weight_kN_m3;

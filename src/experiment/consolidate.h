@@ -45,6 +45,12 @@
 // [decision] until each carries the horizontal force that the removed material exerted across
 // its line before the cut (the contact forces crossing the line: sigma_h integrated over the
 // bed height), and fixed there for the whole consolidation (the K0 condition of the bed).
+// Measured on small beds (docs/outputs.md, calibrate section): a column 100 mm wide of a bed
+// 40 mm thick settles as the full bed does (within 5 % at 20-80 g), but one 100 mm wide of a
+// bed 80 mm thick settles 1.2-1.6 times as much, and narrower columns more: the disks along
+// the cut lose their interlock with the removed ones.  So use a column of at least ~2.5 H, or
+// the full bed, and check it against the full bed (a periodic side boundary in the engine
+// would remove the edge effect).
 #pragma once
 
 #include <cstddef>
@@ -95,6 +101,7 @@ struct LevelResult {
   double M_sigma_kPa = 0;       // the stress M_kPa belongs to (mean of the two levels)
   double M_eq2_kPa = 0;         // the same measure of the Eq. 2 curve
   double M_secant_kPa = 0;      // (sigma - sigma_1) / eps since the first level
+  double M_marker_kPa = 0;      // M_kPa from the top marker layer's settlements
   double K0 = 0;                // mean sigma_h / sigma_v below kStressProfileMinDepth_m
   double stress_error_rel = 0;  // RMS of sigma_v / (gamma N D) - 1 below that depth
   double stress_error_kPa = 0;  // RMS of sigma_v - gamma N D below that depth
