@@ -59,9 +59,13 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
     w.step(next - s);
     check_world(w, o.guards, o.stage, &hist);
     if (o.stiffness) apply_depth_stiffness(w, *o.stiffness);
-    const double ratio = w.diagnostics().unbalanced_ratio;
+    const Diagnostics d = w.diagnostics();
+    const double ratio = d.unbalanced_ratio;
     if (ctx.progress) ctx.progress->ratio(w.step_count(), ratio, o.ratio_target);
-    if (ratio < o.ratio_target) return {w.step_count() - start, ratio};
+    // A falling cloud with a few hard impacts can show a small ratio too: equilibrium also
+    // needs a bed that rests on its contacts (mean coordination >= min_coordination).
+    if (ratio < o.ratio_target && d.coordination >= o.min_coordination)
+      return {w.step_count() - start, ratio};
     if (w.step_count() - start >= o.max_steps) {
       std::ostringstream m;
       m << o.stage << ": no equilibrium after " << (w.step_count() - start)

@@ -54,7 +54,7 @@ struct SettleOptions {
   double ratio_target = 0.01;       // equilibrium: unbalanced-force ratio below this
   long check_every = 200;           // steps between ratio checks (at absolute multiples)
   long max_steps = 2000000;         // RunError beyond this
-  long min_steps = 0;               // settle at least this many steps
+  double min_coordination = 1.0;    // and at least this many contacts per ball on average
   const DepthStiffness* stiffness = nullptr;  // refresh Eq. 13 at each check when given
   GuardLimits guards;
 };
