@@ -200,8 +200,8 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
                                     format_number(c.contact.stiffness_exponent)},
       {"disk-disk friction", c.contact.friction},
       {"threads", c.threads},
-      {"wall time of this run (s)", r.seconds},
   };
+  if (r.seconds > 0) kv.push_back({"wall time of this run (s)", r.seconds});
   rep.key_values(kv, "The experiment");
 
   // ----- specimen -----
@@ -240,12 +240,18 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
   }
   {
     bool any = false;
-    for (const char* f : {"consolidate/settlement", "consolidate/modulus", "consolidate/stress_profile",
-                          "calibrate/settlement_kn0", "calibrate/settlement_m",
-                          "calibrate/measured_fit"}) {
+    const std::pair<const char*, const char*> figs[] = {
+        {"consolidate/settlement",
+         "Surface settlement relative to 1 g against the g-level, with Eq. 2 (cf. Figs. 6, 15)"},
+        {"consolidate/modulus", "Constrained modulus against the overburden at mid-depth (cf. Fig. 7)"},
+        {"consolidate/stress_profile", "Vertical stress and K0 against depth"},
+        {"calibrate/settlement_kn0", "Calibration: the Kn0 sweep (cf. Fig. 15)"},
+        {"calibrate/settlement_m", "Calibration: the m sweep (cf. Fig. 16)"},
+        {"calibrate/measured_fit", "Calibration: the measured settlements and their Eq. 2 fit"}};
+    for (const auto& [f, caption] : figs) {
       const std::string stem = root + "/" + f;
       if (fs::exists(stem + ".svg") || fs::exists(stem + ".png")) {
-        embed(rep, stem, f, false);
+        embed(rep, stem, caption, false);
         any = true;
       }
     }

@@ -354,3 +354,15 @@ TEST(FaultCli, NoBedIsOneLineError) {
   EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
   EXPECT_NE(e.find("scarp generate"), std::string::npos) << e;
 }
+
+TEST(FaultStage, SameResultForAnyThreadCount) {
+  TempDir t("fault_threads");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.throw_m = 0.001;
+  c.fault.snapshot_throws_m = {};
+  const FaultResult one = fault_tiny(c, 1.0, t.str() + "/one");
+  c.threads = 3;
+  const FaultResult three = fault_tiny(c, 1.0, t.str() + "/three");
+  EXPECT_EQ(one.state_hash, three.state_hash);
+  EXPECT_EQ(read_file(t.str() + "/one/profiles.csv"), read_file(t.str() + "/three/profiles.csv"));
+}
