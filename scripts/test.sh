@@ -10,6 +10,8 @@
 #   SCARP_JOBS=2              build and ctest parallelism
 #   SCARP_FUZZ_SECONDS=60     time per fuzz target
 #   SCARP_SANITIZE_LABEL_EXCLUDE=slow   ctest label left out of the sanitize run (empty: none)
+#   SCARP_SANITIZE_EXCLUDE='Quickly|IsFast'   ctest -E regex left out of the sanitize run: the
+#                             timing assertions (a sanitized build is 2-10x slower; empty: none)
 #   SCARP_SKIP_SANITIZE=1, SCARP_SKIP_FUZZ=1   skip a stage (local use only; CI runs all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +19,7 @@ cd "$(dirname "$0")/.."
 jobs=${SCARP_JOBS:-2}
 fuzz_seconds=${SCARP_FUZZ_SECONDS:-60}
 san_exclude=${SCARP_SANITIZE_LABEL_EXCLUDE-slow}
+san_exclude_re=${SCARP_SANITIZE_EXCLUDE-Quickly|IsFast}
 t0=$(date +%s)
 stage_name="setup"
 summary=()
@@ -50,9 +53,12 @@ if [ "${SCARP_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake --preset sanitize >/dev/null
   cmake --build --preset sanitize -j"$jobs"
   stage "sanitize tests"
-  label_args=()
-  [ -n "$san_exclude" ] && label_args=(-LE "$san_exclude")
-  ctest --preset sanitize -j"$jobs" "${label_args[@]}" 2>&1 | tee "$log"
+  san_args=()
+  [ -n "$san_exclude" ] && san_args+=(-LE "$san_exclude")
+  [ -n "$san_exclude_re" ] && san_args+=(-E "$san_exclude_re")
+  # third-party process-lifetime caches (fontconfig) are not leaks of ours
+  export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+  ctest --preset sanitize -j"$jobs" "${san_args[@]}" 2>&1 | tee "$log"
   summary+=("sanitize $(count_tests "$log") tests;")
 fi
 
