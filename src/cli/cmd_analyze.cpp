@@ -56,7 +56,9 @@ void register_analyze(CLI::App& app) {
       std::printf("summary: %s/analysis/summary.json\n", p.c_str());
       if (!compare->empty()) {
         const ProfileSet other = read_profiles(*compare);
-        const std::vector<ProfileDifference> d = compare_profiles(a.profiles, other);
+        const double h = a.windows.metrics.smoothing_half_width_m;
+        const std::vector<ProfileDifference> d = compare_profiles(a.profiles, other, h);
+        std::printf("profiles smoothed over +-%.1f mm, compared at the common throws:\n", h * 1e3);
         if (d.empty()) throw InputError(*compare + ": no throw in common with " + p);
         bool all = true;
         Json arr = Json::array();
@@ -69,9 +71,9 @@ void register_analyze(CLI::App& app) {
                                  {"max_abs_mm", e.max_abs_m * 1e3},
                                  {"points", static_cast<long>(e.points)}, {"within", e.within}}));
         }
-        std::printf("profiles %s within %.0f %% of the throw (RMS)\n", all ? "agree" : "differ",
-                    100 * kSpeedTolerance);
-        Json j = Json::object({{"run", p}, {"other", *compare},
+        std::printf("profiles %s %.0f %% of the throw (RMS)\n",
+                    all ? "agree within" : "differ by more than", 100 * kSpeedTolerance);
+        Json j = Json::object({{"run", p}, {"other", *compare}, {"smoothing_half_width_mm", h * 1e3},
                                {"tolerance_fraction_of_throw", kSpeedTolerance},
                                {"agree", all}, {"throws", std::move(arr)}});
         write_json(p + "/analysis/compare.json", j);

@@ -92,18 +92,21 @@ ProfileSet read_profiles(const std::string& dir) {
   return p;
 }
 
-std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b) {
+std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b,
+                                                double h) {
   std::vector<ProfileDifference> out;
   for (std::size_t k = 0; k < a.target_m.size(); ++k)
     for (std::size_t q = 0; q < b.target_m.size(); ++q) {
       if (std::fabs(a.target_m[k] - b.target_m[q]) > 1e-9) continue;
       ProfileDifference d;
       d.throw_m = a.target_m[k];
+      const std::vector<double> ya = h > 0 ? analysis::smooth(a.x_m, a.dy_m[k], a.x_m, h) : a.dy_m[k];
+      const std::vector<double> yb = h > 0 ? analysis::smooth(b.x_m, b.dy_m[q], b.x_m, h) : b.dy_m[q];
       double s2 = 0;
       for (std::size_t i = 0; i < a.x_m.size(); ++i) {
-        const double v = analysis::interpolate(b.x_m, b.dy_m[q], a.x_m[i]);
-        if (!std::isfinite(v) || !std::isfinite(a.dy_m[k][i])) continue;
-        const double e = a.dy_m[k][i] - v;
+        const double v = analysis::interpolate(b.x_m, yb, a.x_m[i]);
+        if (!std::isfinite(v) || !std::isfinite(ya[i])) continue;
+        const double e = ya[i] - v;
         s2 += e * e;
         d.max_abs_m = std::max(d.max_abs_m, std::fabs(e));
         ++d.points;

@@ -74,7 +74,11 @@ struct ProfileDifference {
   std::size_t points = 0;
   bool within = false;  // rms <= kSpeedTolerance x throw
 };
-std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b);
+// half_width_m > 0: both profiles smoothed first (as the metrics smooth them), so that the
+// grain-scale surface detail, which differs between any two runs of a granular bed, does not
+// count.
+std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b,
+                                                double half_width_m = 0.0);
 
 struct RunAnalysis {
   std::string dir;
