@@ -22,6 +22,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -29,6 +30,8 @@
 #include <numbers>
 #include <sstream>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "engine/errors.h"
 
