@@ -861,6 +861,7 @@ void World::save_state(std::ostream& o) const {
   put_vec(o, crow_), put_vec(o, ci_), put_vec(o, cj_), put_vec(o, cfs_);
   put_vec(o, cfn_), put_vec(o, cnx_), put_vec(o, cny_);
   put_vec(o, wrow_), put_vec(o, wwall_), put_vec(o, wfs_), put_vec(o, wfn_);
+  put_vec(o, wfx_), put_vec(o, wfy_);
   put_vec(o, walls_);
   put_vec(o, groups_);
 }
@@ -890,6 +891,7 @@ void World::load_state(std::istream& in) {
   std::vector<double> cfn, cnx, cny;
   get_vec(in, cfn, L), get_vec(in, cnx, L), get_vec(in, cny, L);
   get_vec(in, w.wrow_, L), get_vec(in, w.wwall_, L), get_vec(in, w.wfs_, L), get_vec(in, w.wfn_, L);
+  get_vec(in, w.wfx_, L), get_vec(in, w.wfy_, L);
   get_vec(in, w.walls_, L);
   get_vec(in, w.groups_, L);
   const std::size_t n = w.x_.size();
@@ -911,6 +913,7 @@ void World::load_state(std::istream& in) {
       w.pny_.size() != w.pj_.size() || cfn.size() != w.cj_.size() ||
       cnx.size() != w.cj_.size() || cny.size() != w.cj_.size() ||
       w.wfs_.size() != w.wwall_.size() || w.wfn_.size() != w.wwall_.size() ||
+      w.wfx_.size() != w.wwall_.size() || w.wfy_.size() != w.wwall_.size() ||
       w.wall_disp_.size() != w.walls_.size() || w.part_.size() != kPartitions + 1)
     throw std::runtime_error("world state arrays are inconsistent");
   for (std::size_t p = 0; p <= kPartitions; ++p)
@@ -942,9 +945,6 @@ void World::load_state(std::istream& in) {
   w.build_cross_adjacency();
   w.cfn_ = std::move(cfn), w.cnx_ = std::move(cnx), w.cny_ = std::move(cny);
   w.hot_dirty_ = true;
-  const std::size_t nw = w.wwall_.size();
-  w.wfx_.assign(nw, 0.0);
-  w.wfy_.assign(nw, 0.0);
   w.dt_dirty_ = flags & 1;
   w.lists_dirty_ = flags & 2;
   w.params_dirty_ = true;

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "config/experiment_toml.h"
 #include "engine/errors.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
@@ -240,6 +241,7 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   r.specimen_path = ctx.dir + "/specimen.scarp";
   SpecimenInfo info;
   info.stage = "generate";
+  info.fingerprint = fingerprint(c);
   info.g_level = 1.0;
   info.height_m = sp.height_m;
   info.box_left_m = sp.box_left_m;
