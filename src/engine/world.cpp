@@ -825,9 +825,17 @@ void get_vec(std::istream& in, std::vector<T>& v, std::uint64_t limit) {
   std::uint64_t n = 0;
   get(in, n);
   if (n > limit) throw std::runtime_error("world state has an implausible array length");
-  v.resize(n);
-  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-  if (!in) throw std::runtime_error("world state is truncated");
+  // Grow in chunks as the bytes arrive, so a corrupt length cannot make us allocate gigabytes
+  // before finding the stream too short.
+  constexpr std::uint64_t kChunk = std::uint64_t{1} << 16;
+  v.clear();
+  for (std::uint64_t done = 0; done < n;) {
+    const std::uint64_t c = std::min(kChunk, n - done);
+    v.resize(static_cast<std::size_t>(done + c));
+    in.read(reinterpret_cast<char*>(v.data() + done), static_cast<std::streamsize>(c * sizeof(T)));
+    if (!in) throw std::runtime_error("world state is truncated");
+    done += c;
+  }
 }
 }  // namespace
 
