@@ -621,6 +621,10 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
       const ColumnCut cut = cut_column(w, r.column_x_m, o.column_width_m, top,
                                        c.contact.wall_kn_N_m, c.contact.wall_ks_N_m,
                                        c.contact.wall_friction);
+      if (w.size() < 20)
+        throw InputError("calibration.column_width_m = " + g_label(o.column_width_m) +
+                         " m leaves " + std::to_string(w.size()) +
+                         " disks in the column; make it wider");
       w.set_g_level(cc.g_levels.front());
       apply_depth_stiffness(w, law);
       ServoOptions sv;
