@@ -42,9 +42,11 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
     const int i = p.i[k], j = p.j[k];
     const Contact c = contact(hot[i], hot[j], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
     p.fs[k] = c.fs;
-    p.fn[k] = c.fn;
-    p.nx[k] = c.nx;
-    p.ny[k] = c.ny;
+    if (p.fn) {
+      p.fn[k] = c.fn;
+      p.nx[k] = c.nx;
+      p.ny[k] = c.ny;
+    }
     Acc& a = acc[i];
     a.fx = a.fx - c.fx;
     a.fy = a.fy - c.fy;
@@ -142,9 +144,11 @@ __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* 
     const __m256d ncap = _mm256_xor_pd(cap, sign);
     fs = _mm256_blendv_pd(fs, ncap, _mm256_cmp_pd(fs, ncap, _CMP_LT_OQ));
     _mm256_storeu_pd(p.fs + k, fs);
-    _mm256_storeu_pd(p.fn + k, fn);
-    _mm256_storeu_pd(p.nx + k, nx);
-    _mm256_storeu_pd(p.ny + k, ny);
+    if (p.fn) {
+      _mm256_storeu_pd(p.fn + k, fn);
+      _mm256_storeu_pd(p.nx + k, nx);
+      _mm256_storeu_pd(p.ny + k, ny);
+    }
     __m256d fx = _mm256_sub_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, ny));
     __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, nx));
     __m256d ti = _mm256_mul_pd(ai, fs);

@@ -538,9 +538,12 @@ void World::step(long nsteps) {
     const double* __restrict CFY = cfy_.data();
     const std::size_t* __restrict CAO = cadj_off_.data();
     const std::uint32_t* __restrict CA = cadj_.data();
+    // Only the last step of a call records the normal forces and normals (reporting reads
+    // them between calls): the other steps save that memory traffic.
+    const bool record = s + 1 == nsteps;
     const kernel::PairList internal{pi_.data(),  pj_.data(),  pkn_.data(), pks_.data(),
-                                    pmu_.data(), pfs_.data(), pfn_.data(), pnx_.data(),
-                                    pny_.data()};
+                                    pmu_.data(), pfs_.data(), record ? pfn_.data() : nullptr,
+                                    pnx_.data(), pny_.data()};
     const kernel::PairList cross{ci_.data(),  cj_.data(),  ckn_.data(), cks_.data(), cmu_.data(),
                                  cfs_.data(), cfn_.data(), cnx_.data(), cny_.data()};
     const bool avx2 = kind_ == kernel::Kind::avx2;
