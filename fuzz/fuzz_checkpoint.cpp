@@ -7,13 +7,12 @@
 // load_state only std::runtime_error; a loaded world must then be usable by the read-only
 // accessors.
 //
-// Known issue (reported; world.cpp is not ours to change): load_state resizes each array to the
-// length its prefix announces (up to 2^32 elements) before checking that the stream holds that
-// many bytes, so a ~400-byte input makes it allocate and zero up to 32 GiB per array: seconds of
-// work and gigabytes of memory, then std::bad_alloc (not the documented std::runtime_error) or
-// the OOM killer, instead of "world state is truncated".  So that the fuzzer keeps looking for
-// other bugs, allocations above kAllocCap (16 MiB) made inside load_state throw std::bad_alloc
-// here and that bad_alloc is tolerated; set SCARP_FUZZ_STRICT=1 to treat it as a crash.
+// Allocations made inside load_state are capped at kAllocCap (16 MiB, far above what any fuzz
+// input can legitimately need): load_state used to resize each array to the length its prefix
+// announced (up to 2^32 elements) before checking that the stream held that many bytes, so a
+// ~400-byte input made it allocate and zero gigabytes (found by this target; fixed in 12bd3c9,
+// arrays now grow as the bytes arrive).  The cap turns a regression into an immediate crash
+// report instead of an out-of-memory run.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -43,11 +42,6 @@ void* checked_alloc(std::size_t n) {
   throw std::bad_alloc();
 }
 
-bool strict() {
-  static const bool s = std::getenv("SCARP_FUZZ_STRICT") != nullptr;
-  return s;
-}
-
 void load_world(std::string_view payload) {
   std::istringstream in{std::string(payload)};
   scarp::World w;
@@ -55,8 +49,7 @@ void load_world(std::string_view payload) {
     const Capped cap;
     w.load_state(in);
   } catch (const std::bad_alloc&) {
-    if (strict()) std::abort();
-    return;
+    std::abort();  // a length in the input drove a huge allocation (see the note at the top)
   } catch (const std::runtime_error&) {
     return;
   }
