@@ -44,7 +44,8 @@ std::vector<MeasuredProfile> read_measured_profiles(const std::string& path) {
     m.dy_m.push_back(row[cd] * 1e-3);
   }
   std::vector<MeasuredProfile> out;
-  for (auto& [k, m] : by) {
+  for (auto& kv : by) {
+    const MeasuredProfile& m = kv.second;  // (clang 14 cannot capture a structured binding)
     std::vector<std::size_t> order(m.x_m.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
