@@ -2,13 +2,18 @@
 # The test command (README, CI): installs what is missing, then
 #   1. release build + unit tests (ctest --preset release);
 #   2. sanitize build (ASan + UBSan, GCC) + the same tests;
-#   3. fuzz build (clang + libFuzzer) + every fuzz target for a bounded time on a copy of its
-#      seed corpus (fuzz/corpus/<target>/), failing on any crash or sanitizer report.
+#   3. fuzz build (clang + libFuzzer) + every fuzz target for a fixed number of inputs from a
+#      fixed seed on a copy of its seed corpus (fuzz/corpus/<target>/), failing on any crash or
+#      sanitizer report.  Seed and count are fixed so that CI replays exactly the run made
+#      before committing (a time limit made each run a different lottery); explore with other
+#      seeds locally (SCARP_FUZZ_SEED) and add what they find to the corpus.
 # Ends with one line starting "test.sh: PASSED" or "test.sh: FAILED" for CI to read.
 #
 # Environment (all optional):
 #   SCARP_JOBS=2              build and ctest parallelism
-#   SCARP_FUZZ_SECONDS=60     time per fuzz target
+#   SCARP_FUZZ_SEED=1         libFuzzer -seed
+#   SCARP_FUZZ_RUNS=N         inputs per fuzz target (default: per target, about a minute each)
+#   SCARP_FUZZ_SECONDS=180    cap on the time per fuzz target
 #   SCARP_SANITIZE_LABEL_EXCLUDE=slow   ctest label left out of the sanitize run (empty: none)
 #   SCARP_SANITIZE_EXCLUDE='Quickly|IsFast'   ctest -E regex left out of the sanitize run: the
 #                             timing assertions (a sanitized build is 2-10x slower; empty: none)
@@ -17,7 +22,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 jobs=${SCARP_JOBS:-2}
-fuzz_seconds=${SCARP_FUZZ_SECONDS:-60}
+fuzz_seconds=${SCARP_FUZZ_SECONDS:-180}
+fuzz_seed=${SCARP_FUZZ_SEED:-1}
 san_exclude=${SCARP_SANITIZE_LABEL_EXCLUDE-slow}
 san_exclude_re=${SCARP_SANITIZE_EXCLUDE-Quickly|IsFast}
 t0=$(date +%s)
@@ -76,9 +82,15 @@ if [ "${SCARP_SKIP_FUZZ:-0}" != 1 ]; then
     work=$(mktemp -d)
     mkdir -p "$work/corpus"
     [ -d "fuzz/corpus/$name" ] && cp -r "fuzz/corpus/$name/." "$work/corpus/"
+    case $name in  # about a minute each on the CI machine
+      fuzz_csv) runs=400000 ;;
+      fuzz_checkpoint) runs=150000 ;;
+      *) runs=150000 ;;
+    esac
+    runs=${SCARP_FUZZ_RUNS:-$runs}
     set +e
-    (cd "$work" && "$bin" -max_total_time="$fuzz_seconds" -timeout=30 -rss_limit_mb=2048 \
-                          -print_final_stats=1 corpus >fuzz.log 2>&1)
+    (cd "$work" && "$bin" -seed="$fuzz_seed" -runs="$runs" -max_total_time="$fuzz_seconds" \
+                          -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 corpus >fuzz.log 2>&1)
     rc=$?
     set -e
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/fuzz.log" | tail -1)
@@ -91,8 +103,9 @@ if [ "${SCARP_SKIP_FUZZ:-0}" != 1 ]; then
       echo "fuzz: reproducer(s) in $artifacts; rerun with: $bin <file>" >&2
       summary+=("$name CRASHED;")
     else
-      echo "fuzz: $name: ${execs:-?} executions in ${fuzz_seconds} s, no crash" >&2
-      summary+=("$name ${execs:-?} execs/${fuzz_seconds}s;")
+      secs=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$work/fuzz.log" | tail -1)
+      echo "fuzz: $name: ${execs:-?} executions (seed $fuzz_seed) in ${secs:-?} s, no crash" >&2
+      summary+=("$name ${execs:-?} execs seed $fuzz_seed;")
     fi
     rm -rf "$work"
   done

@@ -285,74 +285,109 @@ bool in_range(const Rule& r, double v) {
 // U+2C5E-U+3057 (but U+3000) and U+FB26-U+FEFE whenever the parser asks whether one is
 // whitespace: in a quoted key, after a value, after a line-ending backslash (found by
 // fuzz/fuzz_experiment.cpp; the Debian build happens to behave, but UB is UB).  So before
-// parsing, those code points are swapped with as many Private Use Area code points from U+E000,
-// which toml++ classifies correctly and exactly like them (not whitespace, valid in strings and
-// comments, invalid in bare keys; one code point each, so columns do not move), and every text
-// that comes out (string values, keys, toml++'s messages) is swapped back.  The swap is its own
-// inverse.
+// parsing, each of those code points is replaced by a stand-in from the Supplementary Private
+// Use Area-A (U+F0000 on), which toml++ classifies correctly and exactly like them (not
+// whitespace, valid in strings and comments, invalid in bare keys; one code point each, so
+// columns do not move), and every text that comes out (string values, keys, toml++'s
+// messages) is mapped back.  The mapping is one way: a stand-in in the input itself would come
+// back as another character, so the 3 019 stand-ins are refused in an experiment file (the
+// first version swapped with U+E000..., and a U+E000-U+EBCA in the input then became one of
+// the bad code points: the fuzzer found that too).
 struct CpRange {
   char32_t lo, hi;
 };
 constexpr CpRange kTomlBad[] = {{0xA1, 0x499}, {0x2C5E, 0x2FFF}, {0x3001, 0x3057}, {0xFB26, 0xFEFE}};
-constexpr char32_t kPua = 0xE000;
+constexpr char32_t kStandIn = 0xF0000;
+constexpr char32_t kStandIns = [] {
+  char32_t n = 0;
+  for (const CpRange& r : kTomlBad) n += r.hi - r.lo + 1;
+  return n;
+}();
 
-char32_t swap_cp(char32_t c) {
+char32_t to_stand_in(char32_t c) {
   char32_t base = 0;
   for (const CpRange& r : kTomlBad) {
-    if (c >= r.lo && c <= r.hi) return kPua + base + (c - r.lo);
+    if (c >= r.lo && c <= r.hi) return kStandIn + base + (c - r.lo);
     base += r.hi - r.lo + 1;
   }
-  if (c >= kPua && c < kPua + base) {
-    char32_t i = c - kPua;
-    for (const CpRange& r : kTomlBad) {
-      const char32_t n = r.hi - r.lo + 1;
-      if (i < n) return r.lo + i;
-      i -= n;
-    }
-  }
   return c;
+}
+
+bool is_stand_in(char32_t c) { return c >= kStandIn && c < kStandIn + kStandIns; }
+
+char32_t from_stand_in(char32_t c) {
+  if (!is_stand_in(c)) return c;
+  char32_t i = c - kStandIn;
+  for (const CpRange& r : kTomlBad) {
+    const char32_t n = r.hi - r.lo + 1;
+    if (i < n) return r.lo + i;
+    i -= n;
+  }
+  return c;  // unreachable: i < kStandIns
 }
 
 void put_utf8(std::string& out, char32_t c) {
   if (c < 0x800) {
     out += static_cast<char>(0xC0 | (c >> 6));
-  } else {
+  } else if (c < 0x10000) {
     out += static_cast<char>(0xE0 | (c >> 12));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (c >> 18));
+    out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
     out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
   }
   out += static_cast<char>(0x80 | (c & 0x3F));
 }
 
-// Swaps the code points of every well-formed 2- and 3-byte UTF-8 sequence (all the swapped
-// ones are); every other byte is kept as it is, so malformed text stays malformed.
-std::string toml_swap(std::string_view s) {
+// The length of the well-formed, non-ASCII UTF-8 sequence at s[i] (its code point in c), or 0
+// (ASCII, malformed, overlong, a surrogate, beyond U+10FFFF).
+std::size_t utf8_at(std::string_view s, std::size_t i, char32_t& c) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  const auto cont = [&](std::size_t k) { return i + k < s.size() && (b(k) & 0xC0) == 0x80; };
+  const unsigned char b0 = b(0);
+  if (b0 >= 0xC2 && b0 <= 0xDF && cont(1)) {
+    c = (char32_t{b0} & 0x1F) << 6 | (b(1) & 0x3F);
+    return 2;
+  }
+  if (b0 >= 0xE0 && b0 <= 0xEF && cont(1) && cont(2)) {
+    c = (char32_t{b0} & 0x0F) << 12 | (char32_t{b(1)} & 0x3F) << 6 | (b(2) & 0x3F);
+    return c < 0x800 || (c >= 0xD800 && c <= 0xDFFF) ? 0 : 3;
+  }
+  if (b0 >= 0xF0 && b0 <= 0xF4 && cont(1) && cont(2) && cont(3)) {
+    c = (char32_t{b0} & 0x07) << 18 | (char32_t{b(1)} & 0x3F) << 12 | (char32_t{b(2)} & 0x3F) << 6 |
+        (b(3) & 0x3F);
+    return c < 0x10000 || c > 0x10FFFF ? 0 : 4;
+  }
+  return 0;
+}
+
+// Maps every well-formed code point through `map`; every other byte is kept as it is, so
+// malformed text stays malformed.
+template <class Map>
+std::string map_code_points(std::string_view s, Map map) {
   std::string out;
   out.reserve(s.size() + 16);
-  const auto cont = [&](std::size_t i) {
-    return i < s.size() && (static_cast<unsigned char>(s[i]) & 0xC0) == 0x80;
-  };
   for (std::size_t i = 0; i < s.size();) {
-    const auto b0 = static_cast<unsigned char>(s[i]);
-    if (b0 >= 0xC2 && b0 <= 0xDF && cont(i + 1)) {
-      const char32_t c = (char32_t{b0} & 0x1F) << 6 | (static_cast<unsigned char>(s[i + 1]) & 0x3F);
-      put_utf8(out, swap_cp(c));
-      i += 2;
-    } else if (b0 >= 0xE0 && b0 <= 0xEF && cont(i + 1) && cont(i + 2)) {
-      const auto b1 = static_cast<unsigned char>(s[i + 1]);
-      const char32_t c = (char32_t{b0} & 0x0F) << 12 | (char32_t{b1} & 0x3F) << 6 |
-                         (static_cast<unsigned char>(s[i + 2]) & 0x3F);
-      if (c < 0x800 || (c >= 0xD800 && c <= 0xDFFF)) {  // overlong or surrogate: malformed
-        out += s[i++];
-        continue;
-      }
-      put_utf8(out, swap_cp(c));
-      i += 3;
-    } else {
+    char32_t c = 0;
+    const std::size_t n = utf8_at(s, i, c);
+    if (n == 0) {
       out += s[i++];
+    } else {
+      const char32_t m = map(c);
+      if (m == c) {
+        out.append(s.substr(i, n));
+      } else {
+        put_utf8(out, m);
+      }
+      i += n;
     }
   }
   return out;
 }
+
+std::string to_toml_text(std::string_view s) { return map_code_points(s, to_stand_in); }
+std::string from_toml_text(std::string_view s) { return map_code_points(s, from_stand_in); }
 
 // ----- the error collector -----
 struct Pos {
@@ -413,6 +448,25 @@ struct Ctx {
 
 Pos pos_of(const toml::source_region& r) { return Pos{r.begin.line, r.begin.column}; }
 
+// Where the first stand-in (see to_stand_in) is in the input, counted like toml++ counts (lines
+// from 1, columns in code points from 1); line 0 if there is none.
+Pos first_stand_in(std::string_view s) {
+  Pos p{1, 1};
+  for (std::size_t i = 0; i < s.size();) {
+    char32_t c = 0;
+    const std::size_t n = utf8_at(s, i, c);
+    if (n && is_stand_in(c)) return p;
+    if (s[i] == '\n') {
+      ++p.line;
+      p.column = 1;
+    } else {
+      ++p.column;
+    }
+    i += n ? n : 1;
+  }
+  return Pos{};
+}
+
 // ----- reading one value -----
 struct Reader {
   Ctx& ctx;
@@ -454,7 +508,7 @@ struct Reader {
                                  "; write e.g. " + ex);
     } else if constexpr (std::is_same_v<T, std::string>) {
       if (auto* s = n.as_string())
-        field = toml_swap(s->get());
+        field = from_toml_text(s->get());
       else
         ctx.error(p, quote(path) + " must be a string, not " + type_name(n) +
                                  "; write e.g. " + ex);
@@ -735,10 +789,15 @@ ExperimentConfig parse_collect(std::string_view text, const std::string& name, C
   ExperimentConfig c;
   c.source_path = name;
   toml::table root;
+  if (const Pos p = first_stand_in(text); p.line) {
+    ctx.error(p, "a character from U+F0000 to U+F0BCA (Supplementary Private Use Area) is not "
+                 "allowed in an experiment file");
+    return c;
+  }
   try {
-    root = toml::parse(toml_swap(text), name);
+    root = toml::parse(to_toml_text(text), name);
   } catch (const toml::parse_error& e) {
-    std::string d = toml_swap(e.description());
+    std::string d = from_toml_text(e.description());
     for (char& ch : d)
       if (ch == '\n' || ch == '\r') ch = ' ';
     ctx.error(pos_of(e.source()), "TOML syntax error: " + d);
@@ -761,7 +820,7 @@ ExperimentConfig parse_collect(std::string_view text, const std::string& name, C
   });
   // Every key of the document must be one of them.
   for (auto&& [k, v] : root) {
-    const std::string key = toml_swap(k.str());
+    const std::string key = from_toml_text(k.str());
     if (idx.is_table(key)) {
       const toml::table* t = v.as_table();
       if (!t) {
@@ -771,7 +830,7 @@ ExperimentConfig parse_collect(std::string_view text, const std::string& name, C
       }
       for (auto&& [k2, v2] : *t) {
         bool known = false;
-        const std::string key2 = toml_swap(k2.str());
+        const std::string key2 = from_toml_text(k2.str());
         for (const auto& [tt, kk] : idx.keys) known = known || (tt == key && kk == key2);
         if (!known)
           ctx.error(pos_of(k2.source()),

@@ -383,3 +383,20 @@ TEST(ExperimentToml, NonAsciiTextIsSafeAndKept) {
   const std::string col = error_of("name = \"\u00e9\u00e9\u00e9\" x\n");  // columns count characters
   EXPECT_EQ(col.rfind("exp.toml:1:14: ", 0), 0u) << col;
 }
+
+TEST(ExperimentToml, PrivateUseCharactersDoNotBecomeBadCodePoints) {
+  // The first workaround swapped the bad code points with U+E000...; a U+E000-U+EBCA in the
+  // input then reached toml++ as a bad one (fuzz/corpus/fuzz_experiment/regress_pua_stand_in).
+  const std::string lead = error_of("\ueb4b[fq");
+  EXPECT_EQ(lead.rfind("exp.toml:1:1: TOML syntax error: ", 0), 0u) << lead;
+  EXPECT_NE(lead.find("\ueb4b"), std::string::npos) << lead;
+  const std::string key = error_of("[fault]\n\"dip_deg\ue000\" = 1\n");
+  EXPECT_EQ(key.rfind("exp.toml:2:1: unknown key 'fault.dip_deg\ue000' (", 0), 0u) << key;
+  const ExperimentConfig c = parse_experiment("name = \"\ue000\uebca \U000F0BCB\"\n", "u.toml");
+  EXPECT_EQ(c.name, "\ue000\uebca \U000F0BCB");
+  // The stand-ins themselves are refused, where they are.
+  EXPECT_EQ(error_of("name = \"ok\"\nname2 = \"a\U000F0000\"\n"),
+            "exp.toml:2:11: a character from U+F0000 to U+F0BCA (Supplementary Private Use Area) "
+            "is not allowed in an experiment file");
+  EXPECT_EQ(error_of("# \U000F0BCA\n").rfind("exp.toml:1:3: a character from U+F0000", 0), 0u);
+}
