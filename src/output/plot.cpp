@@ -1,4 +1,5 @@
 #include "output/plot.h"
+#include "output/markup.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -765,33 +766,6 @@ Color color_of_key(std::uint32_t k) {
   return {static_cast<double>((k >> 24) & 0xFFu) / 255.0,
           static_cast<double>((k >> 16) & 0xFFu) / 255.0,
           static_cast<double>((k >> 8) & 0xFFu) / 255.0, static_cast<double>(k & 0xFFu) / 255.0};
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        // XML 1.0 forbids most control characters.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
-          out += ' ';
-        else
-          out += c;
-    }
-  }
-  return out;
 }
 
 std::string fmt(double v) {
@@ -1894,14 +1868,14 @@ std::string render_svg(const Figure& fig) {
           .append(" ")
           .append(fmt(t.y))
           .append(")\"");
-    layer.append(">").append(xml_escape(t.text)).append("</text>\n");
+    layer.append(">").append(markup_escape(t.text)).append("</text>\n");
   }
   layer += "</g>\n";
   out.insert(close, layer);
   std::string meta = "\n<title>";
-  meta.append(xml_escape(title))
+  meta.append(markup_escape(title))
       .append("</title>\n<desc>")
-      .append(xml_escape(desc))
+      .append(markup_escape(desc))
       .append("</desc>");
   out.insert(open_end + 1, meta);
   return out;

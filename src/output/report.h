@@ -13,6 +13,8 @@
 //   rep.write("out/report.html");
 #pragma once
 
+#include "output/markup.h"
+
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -76,8 +78,8 @@ struct Comparison {
 // dropped: 0.167, not 0.1670; integer parts are never rounded), else scientific ("1.5e-7"); NaN/inf
 // as an em dash.
 std::string format_number(double v, int significant = 4);
-// HTML-escapes & < > " '.
-std::string html_escape(std::string_view s);
+// HTML-escapes & < > " ' (markup_escape, output/markup.h).
+inline std::string html_escape(std::string_view s) { return markup_escape(s); }
 
 class HtmlReport {
  public:

@@ -1,4 +1,5 @@
 #include "output/vtk.h"
+#include "output/markup.h"
 
 #include <algorithm>
 #include <bit>
@@ -58,32 +59,6 @@ std::size_t vertex_cell_count(const VtkPolyData& d) {
   std::size_t n = 0;
   for (char u : used) n += u ? 0 : 1;
   return n;
-}
-
-std::string xml_attr(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 void append_number(std::string& out, double v) {
@@ -163,7 +138,7 @@ class ArrayWriter {
     out_ += "<DataArray type=\"";
     out_ += type;
     out_ += '"';
-    if (!name.empty()) out_ += " Name=\"" + xml_attr(name) + '"';
+    if (!name.empty()) out_ += " Name=\"" + markup_escape(name) + '"';
     if (components != 1) out_ += " NumberOfComponents=\"" + std::to_string(components) + '"';
     out_ += enc_ == VtkEncoding::Ascii ? " format=\"ascii\">\n" : " format=\"binary\">\n";
   }
@@ -379,7 +354,7 @@ std::string pvd_string(const std::vector<PvdEntry>& entries) {
   for (const auto& e : entries) {
     out += "    <DataSet timestep=\"";
     append_number(out, e.time);
-    out += "\" group=\"\" part=\"" + std::to_string(e.part) + "\" file=\"" + xml_attr(e.file) +
+    out += "\" group=\"\" part=\"" + std::to_string(e.part) + "\" file=\"" + markup_escape(e.file) +
            "\"/>\n";
   }
   out += "  </Collection>\n</VTKFile>\n";

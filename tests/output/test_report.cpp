@@ -146,3 +146,11 @@ TEST(Report, FiguresInlineAndSelfContained) {
   EXPECT_EQ(read_file(path.string()), h);
   std::filesystem::remove(path);
 }
+
+TEST(Markup, EscapesTheFiveCharactersAndForbiddenControls) {
+  EXPECT_EQ(markup_escape("a<b>&\"c\" 'd'"), "a&lt;b&gt;&amp;&quot;c&quot; &#39;d&#39;");
+  EXPECT_EQ(markup_escape(std::string("x\ty\nz\r\x01\x1f", 8)), "x\ty\nz\r  ");
+  EXPECT_EQ(markup_escape("\u00e9 \u2014 60\u00b0"), "\u00e9 \u2014 60\u00b0");  // UTF-8 passes
+  EXPECT_EQ(markup_escape(""), "");
+  EXPECT_EQ(html_escape("<'>"), markup_escape("<'>"));
+}
