@@ -77,6 +77,10 @@ if(SCARP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # Specimens shared by the tests of one ctest run (tests/support/test_files.h): emptied first.
+  set(_test_cache ${CMAKE_BINARY_DIR}/test-cache)
+  add_test(NAME clear_test_cache COMMAND ${CMAKE_COMMAND} -E rm -rf ${_test_cache})
+  set_tests_properties(clear_test_cache PROPERTIES FIXTURES_SETUP scarp_test_cache)
   # One test binary per layer, so a layer can be built and tested on its own.
   foreach(layer engine io config analysis output experiment cli)
     file(GLOB _tsrc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${layer}/*.cpp)
@@ -85,11 +89,13 @@ if(SCARP_BUILD_TESTS)
       target_link_libraries(test_${layer} PRIVATE scarp_experiment GTest::gtest_main)
       target_include_directories(test_${layer} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
       target_compile_definitions(test_${layer} PRIVATE
-        SCARP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARP_BINARY="$<TARGET_FILE:scarp>")
+        SCARP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARP_BINARY="$<TARGET_FILE:scarp>"
+        SCARP_TEST_CACHE_DIR="${_test_cache}")
       add_dependencies(test_${layer} scarp)
       # passive OpenMP waiting: tests share 2 cores with each other (ctest -j2)
       gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60
-        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+        PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive"
+                   FIXTURES_REQUIRED scarp_test_cache)
     endif()
   endforeach()
 endif()

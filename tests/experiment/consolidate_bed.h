@@ -1,8 +1,6 @@
 // A small generated bed (about 300 disks, 60 x 40 mm) for the consolidation and calibration
-// tests, made once and cached in the temporary folder (every test runs in its own process).
+// tests, made once per ctest run and cached (support/test_files.h).
 #pragma once
-
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -12,25 +10,13 @@
 #include "experiment/generate.h"
 #include "experiment/specimen.h"
 #include "experiment/stage.h"
+#include "support/test_files.h"
 
 namespace scarp::consol_test {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("scarp_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string str() const { return path.string(); }
-};
+using test::TempDir;
 
 // The small study: the tiny box of the consolidation tests, consolidated at 1, 20, 40 g.
 inline ExperimentConfig small_config(const std::string& out_dir) {
@@ -57,23 +43,15 @@ inline ExperimentConfig small_config(const std::string& out_dir) {
 
 // Path of the cached 1 g bed of small_config (generated when missing or unreadable).
 inline std::string small_bed() {
-  const fs::path cache = fs::temp_directory_path() / "scarp_test_small_bed_v1.scarp";
-  try {
-    (void)load_specimen(cache.string());
-    return cache.string();
-  } catch (const InputError&) {
-  }
-  TempDir t("small_bed_gen");
-  const ExperimentConfig c = small_config(t.str());
-  StageContext ctx;
-  ctx.dir = t.str() + "/generate";
-  ctx.checkpoint_every_s = 1e9;
-  const GenerateResult g = run_generate(c, ctx);
-  // atomic publish: concurrent test processes may race here, each with an identical file
-  const fs::path tmp = cache.string() + "." + std::to_string(::getpid());
-  fs::copy_file(g.specimen_path, tmp, fs::copy_options::overwrite_existing);
-  fs::rename(tmp, cache);
-  return cache.string();
+  return test::cached_specimen("small_bed", [](const std::string& path) {
+    TempDir t("small_bed_gen");
+    const ExperimentConfig c = small_config(t.str());
+    StageContext ctx;
+    ctx.dir = t.str() + "/generate";
+    ctx.checkpoint_every_s = 1e9;
+    const GenerateResult g = run_generate(c, ctx);
+    fs::copy_file(g.specimen_path, path, fs::copy_options::overwrite_existing);
+  });
 }
 
 }  // namespace scarp::consol_test

@@ -1,10 +1,8 @@
 // A tiny bed for the fault and analyze tests (about 250 disks in a 90 x 24 mm box with the
 // fault container: walls 1-5, the tip at x = 0), built directly (disks on a jittered grid,
-// settled at 1 g, trimmed, settled again, marker layers every 6 mm) and cached in the
-// temporary folder, since every test runs in its own process.
+// settled at 1 g, trimmed, settled again, marker layers every 6 mm) and cached once per ctest
+// run (support/test_files.h).
 #pragma once
-
-#include <unistd.h>
 
 #include <filesystem>
 #include <random>
@@ -18,25 +16,13 @@
 #include "experiment/generate.h"
 #include "experiment/specimen.h"
 #include "experiment/stage.h"
+#include "support/test_files.h"
 
 namespace scarp::fault_test {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("scarp_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string str() const { return path.string(); }
-};
+using test::TempDir;
 
 // The tiny study: 90 x 24 mm bed, a 3 mm throw at 1 g at a fixed speed, profiles every 1 mm.
 inline ExperimentConfig tiny_config(const std::string& out_dir) {
@@ -109,25 +95,17 @@ inline World build_tiny_bed(const ExperimentConfig& c) {
 
 // Path of the cached 1 g bed (built when missing or unreadable).
 inline std::string tiny_bed() {
-  const fs::path cache = fs::temp_directory_path() / "scarp_test_fault_bed_v1.scarp";
-  try {
-    (void)load_specimen(cache.string());
-    return cache.string();
-  } catch (const InputError&) {
-  }
-  const ExperimentConfig c = tiny_config("unused");
-  const World w = build_tiny_bed(c);
-  SpecimenInfo info;
-  info.stage = "test";
-  info.g_level = 1.0;
-  info.height_m = c.specimen.height_m;
-  info.box_left_m = c.specimen.box_left_m;
-  info.box_right_m = c.specimen.box_right_m;
-  // atomic publish: concurrent test processes may race here, each with an identical file
-  const fs::path tmp = cache.string() + "." + std::to_string(::getpid());
-  save_specimen(tmp.string(), w, info);
-  fs::rename(tmp, cache);
-  return cache.string();
+  return test::cached_specimen("fault_bed", [](const std::string& path) {
+    const ExperimentConfig c = tiny_config("unused");
+    const World w = build_tiny_bed(c);
+    SpecimenInfo info;
+    info.stage = "test";
+    info.g_level = 1.0;
+    info.height_m = c.specimen.height_m;
+    info.box_left_m = c.specimen.box_left_m;
+    info.box_right_m = c.specimen.box_right_m;
+    save_specimen(path, w, info);
+  });
 }
 
 }  // namespace scarp::fault_test

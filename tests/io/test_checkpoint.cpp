@@ -13,26 +13,14 @@
 #include "engine/world.h"
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
+#include "support/test_files.h"
 
 using namespace scarp;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("scarp_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path, fs::perms::owner_all, ec);
-    fs::remove_all(path, ec);
-  }
-  std::string str() const { return path.string(); }
-};
+using test::TempDir;
 
 std::string decode_error(std::string_view bytes, std::string_view kind = "fault") {
   try {
