@@ -143,20 +143,21 @@ double radius_of_curvature_m(double slope_, double second_1_m) {
   return k > 0.0 ? 1.0 / k : kInf;
 }
 
-CurvatureProfile curvature_profile(Values x_m, Values y_m, double half_width_m, Weighting w) {
-  check_sorted(x_m, y_m, "curvature_profile");
-  if (!(half_width_m > 0.0)) throw std::invalid_argument("curvature_profile: half width <= 0");
-  const std::size_t n = x_m.size();
+namespace {
+// The local fit at each of xe_m; with `skip_missing`, not where y_m[k] (xe_m = x_m) is missing.
+CurvatureProfile evaluate(Values x_m, Values y_m, Values xe_m, double half_width_m, Weighting w,
+                          bool skip_missing) {
+  const std::size_t n = xe_m.size();
   CurvatureProfile c;
-  c.x_m.assign(x_m.begin(), x_m.end());
+  c.x_m.assign(xe_m.begin(), xe_m.end());
   c.y_m.assign(n, kNaN);
   c.slope.assign(n, kNaN);
   c.second_1_m.assign(n, kNaN);
   c.curvature_1_m.assign(n, kNaN);
   c.radius_m.assign(n, kNaN);
   for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(y_m[k])) continue;
-    const LocalFit f = fit_unchecked(x_m, y_m, x_m[k], half_width_m, w);
+    if (skip_missing && !std::isfinite(y_m[k])) continue;
+    const LocalFit f = fit_unchecked(x_m, y_m, xe_m[k], half_width_m, w);
     if (!f.ok) continue;
     c.y_m[k] = f.value;
     c.slope[k] = f.slope;
@@ -165,6 +166,13 @@ CurvatureProfile curvature_profile(Values x_m, Values y_m, double half_width_m, 
     c.radius_m[k] = radius_of_curvature_m(f.slope, f.second);
   }
   return c;
+}
+}  // namespace
+
+CurvatureProfile curvature_profile(Values x_m, Values y_m, double half_width_m, Weighting w) {
+  check_sorted(x_m, y_m, "curvature_profile");
+  if (!(half_width_m > 0.0)) throw std::invalid_argument("curvature_profile: half width <= 0");
+  return evaluate(x_m, y_m, x_m, half_width_m, w, true);
 }
 
 CurvatureProfile curvature_profile_at(Values x_m, Values y_m, Values xe_m, double half_width_m,
@@ -175,24 +183,7 @@ CurvatureProfile curvature_profile_at(Values x_m, Values y_m, Values xe_m, doubl
   for (std::size_t k = 1; k < xe_m.size(); ++k)
     if (!(xe_m[k] > xe_m[k - 1]))
       throw std::invalid_argument("curvature_profile_at: evaluation points not increasing");
-  const std::size_t n = xe_m.size();
-  CurvatureProfile c;
-  c.x_m.assign(xe_m.begin(), xe_m.end());
-  c.y_m.assign(n, kNaN);
-  c.slope.assign(n, kNaN);
-  c.second_1_m.assign(n, kNaN);
-  c.curvature_1_m.assign(n, kNaN);
-  c.radius_m.assign(n, kNaN);
-  for (std::size_t k = 0; k < n; ++k) {
-    const LocalFit f = fit_unchecked(x_m, y_m, xe_m[k], half_width_m, w);
-    if (!f.ok) continue;
-    c.y_m[k] = f.value;
-    c.slope[k] = f.slope;
-    c.second_1_m[k] = f.second;
-    c.curvature_1_m[k] = curvature_1_m(f.slope, f.second);
-    c.radius_m[k] = radius_of_curvature_m(f.slope, f.second);
-  }
-  return c;
+  return evaluate(x_m, y_m, xe_m, half_width_m, w, false);
 }
 
 namespace {

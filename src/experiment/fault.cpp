@@ -373,6 +373,23 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
   write_json(r.dir + "/summary.json", j);
 }
 
+// What the specimen files of a fault run record about it.
+SpecimenInfo fault_specimen_info(const ExperimentConfig& c, const std::string& stage,
+                                 const std::string& fp, double N, const World& w) {
+  SpecimenInfo info;
+  info.stage = stage;
+  info.fingerprint = fp;
+  info.g_level = N;
+  info.height_m = c.specimen.height_m;
+  info.box_left_m = c.specimen.box_left_m;
+  info.box_right_m = c.specimen.box_right_m;
+  info.surface_m = mean_surface_m(
+      w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
+                        c.consolidation.central_fraction));
+  info.seed = c.specimen.seed;
+  return info;
+}
+
 }  // namespace
 
 bool fault_finished(const std::string& dir, const std::string& fp) {
@@ -561,18 +578,8 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
       w.set_g_level(N);
       apply_depth_stiffness(w, law);
     }
-    SpecimenInfo info;
-    info.stage = stage + "-initial";
-    info.fingerprint = fp;
-    info.g_level = N;
-    info.height_m = c.specimen.height_m;
-    info.box_left_m = c.specimen.box_left_m;
-    info.box_right_m = c.specimen.box_right_m;
-    info.surface_m = mean_surface_m(
-        w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
-                          c.consolidation.central_fraction));
-    info.seed = c.specimen.seed;
-    save_specimen(ctx.dir + "/initial.scarp", w, info);
+    save_specimen(ctx.dir + "/initial.scarp", w,
+                  fault_specimen_info(c, stage + "-initial", fp, N, w));
     write_markers(ctx.dir + "/markers_0mm.csv", w, w);
     if (c.output.vtk) write_particles(ctx.dir + "/particles_0mm", w);
     p.speed = choose_fault_speed(c, w, N);
@@ -696,18 +703,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
       }
     write_pvd(ctx.dir + "/particles.pvd", e);
   }
-  SpecimenInfo info;
-  info.stage = stage;
-  info.fingerprint = fp;
-  info.g_level = N;
-  info.height_m = c.specimen.height_m;
-  info.box_left_m = c.specimen.box_left_m;
-  info.box_right_m = c.specimen.box_right_m;
-  info.surface_m = mean_surface_m(
-      w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
-                        c.consolidation.central_fraction));
-  info.seed = c.specimen.seed;
-  save_specimen(ctx.dir + "/specimen.scarp", w, info);
+  save_specimen(ctx.dir + "/specimen.scarp", w, fault_specimen_info(c, stage, fp, N, w));
   r.seconds = now_s() - t0;
   write_fault_summary(c, r);
   write_done(ctx.dir + "/fault.done", r);
