@@ -108,6 +108,8 @@ void for_each_field(C& c, V&& v) {
   v("consolidation", "central_fraction", g.central_fraction, Rule{.lo = 0, .hi = 1, .lo_open = true});
   v("consolidation", "measure_radius_m", g.measure_radius_m, positive("m"));
   v("consolidation", "profile_points", g.profile_points, at_least(1));
+  v("consolidation", "rest_window_s", g.rest_window_s, nonneg("s"));
+  v("consolidation", "rest_tol_m", g.rest_tol_m, positive("m"));
 
   auto& b = c.calibration;
   v("calibration", "B_kPa", b.B_kPa, positive("kPa"));
@@ -858,12 +860,14 @@ void check_readable(const std::string& path_key, const std::string& file, Ctx& c
                                     "); relative paths are relative to the current directory");
 }
 
-std::string dump_impl(const ExperimentConfig& c, bool physics_only) {
+// The keys for which keep(table, key) holds, as TOML.
+template <class Keep>
+std::string dump_impl(const ExperimentConfig& c, Keep keep) {
   std::ostringstream o;
   std::string current = "";
   bool first = true;
   for_each_field(c, [&](const char* table, const char* key, const auto& v, const Rule&) {
-    if (physics_only && (!*table || std::string_view(table) == "output")) return;
+    if (!keep(std::string_view(table), std::string_view(key))) return;
     if (current != table) {
       o << (first ? "" : "\n") << "[" << table << "]\n";
       current = table;
@@ -930,11 +934,11 @@ std::string dump_experiment(const ExperimentConfig& config) {
       if (ch == '\n' || ch == '\r') ch = ' ';
     out += "# read from: " + src + "\n";
   }
-  return out + dump_impl(config, false);
+  return out + dump_impl(config, [](std::string_view, std::string_view) { return true; });
 }
 
-std::string fingerprint(const ExperimentConfig& config) {
-  const std::string text = "scarp-fingerprint-v1\n" + dump_impl(config, true);
+namespace {
+std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
   for (unsigned char ch : text) {
     h ^= ch;
@@ -943,6 +947,25 @@ std::string fingerprint(const ExperimentConfig& config) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+}  // namespace
+
+std::string fingerprint(const ExperimentConfig& config) {
+  return fnv1a_hex("scarp-fingerprint-v1\n" +
+                   dump_impl(config, [](std::string_view table, std::string_view) {
+                     return !table.empty() && table != "output";
+                   }));
+}
+
+std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
+  const auto keep = [stage](std::string_view table, std::string_view key) {
+    if (table == "specimen" || table == "contact") return true;
+    if (stage == Stage::Generate) return false;
+    return table == "consolidation" || (table == "calibration" && key != "enabled");
+  };
+  return fnv1a_hex(std::string("scarp-stage-fingerprint-v1 ") +
+                   (stage == Stage::Generate ? "generate" : "consolidate") + "\n" +
+                   dump_impl(config, keep));
 }
 
 }  // namespace scarp

@@ -38,4 +38,11 @@ std::string dump_experiment(const ExperimentConfig& config);
 // any thread count).  Two configurations with the same fingerprint produce the same results.
 std::string fingerprint(const ExperimentConfig& config);
 
+// The same for the settings one stage of the study depends on, so that a finished stage is
+// reused when only later stages' settings change: Generate: [specimen] and [contact];
+// Consolidate: those, [consolidation] and [calibration] but calibration.enabled (its Eq. 2
+// comparison uses calibration.B_kPa and m).
+enum class Stage { Generate, Consolidate };
+std::string stage_fingerprint(const ExperimentConfig& config, Stage stage);
+
 }  // namespace scarp

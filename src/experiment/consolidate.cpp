@@ -131,16 +131,17 @@ double now_s() {
 
 // ----- checkpoint payload: text header, then the World state -----
 
-constexpr const char* kPayloadTag = "consolidate-checkpoint = 1";
+constexpr const char* kPayloadTag = "consolidate-checkpoint = 2";
 
 std::vector<double> fields(const LevelResult& r) {
   return {r.g_level,       r.surface_m,        r.settlement_m,     r.measured_m,
           r.sigma_mid_kPa, r.M_kPa,            r.M_sigma_kPa,      r.M_eq2_kPa,
           r.M_secant_kPa,  r.K0,               r.stress_error_rel, r.stress_error_kPa,
           r.unit_weight_kN_m3, r.solid_fraction, r.ratio,          static_cast<double>(r.steps),
-          r.seconds,       r.marker_y_m,       r.settlement_marker_m, r.M_marker_kPa};
+          r.seconds,       r.marker_y_m,       r.settlement_marker_m, r.M_marker_kPa,
+          r.rest_change_m};
 }
-constexpr std::size_t kRecordFields = 20;
+constexpr std::size_t kRecordFields = 21;
 
 LevelResult from_fields(const std::vector<double>& f) {
   LevelResult r;
@@ -153,6 +154,7 @@ LevelResult from_fields(const std::vector<double>& f) {
   r.marker_y_m = f[17];
   r.settlement_marker_m = f[18];
   r.M_marker_kPa = f[19];
+  r.rest_change_m = f[20];
   return r;
 }
 
@@ -203,6 +205,8 @@ struct LevelState {
   double level_seconds = 0;
   long column_removed = 0, column_servo_steps = 0;
   double column_target_N = 0;
+  long rest_window_steps = 0;  // this level's rest window, fixed at its start
+  double rest_last = kNaN;     // the surface at the last window end (RestCriterion::last)
   std::vector<LevelResult> records;
   std::vector<std::vector<StressSample>> profiles;
 };
@@ -214,7 +218,9 @@ std::string encode(const LevelState& p, const World& w) {
     << "\nlevel_start_step = " << p.level_start_step << "\nlevel_seconds = " << p.level_seconds
     << "\ncolumn_removed = " << p.column_removed << "\ncolumn_servo_steps = "
     << p.column_servo_steps << "\ncolumn_target_N = " << p.column_target_N
-    << "\nrecords = " << p.records.size() << "\n";
+    << "\nrest_window_steps = " << p.rest_window_steps;
+  put_numbers(o << "\nrest_last =", {p.rest_last});
+  o << "records = " << p.records.size() << "\n";
   for (std::size_t k = 0; k < p.records.size(); ++k) {
     o << "rec";
     put_numbers(o, fields(p.records[k]));
@@ -247,6 +253,8 @@ LevelState decode(const std::string& payload, World& w, const std::string& where
     p.column_removed = std::stol(next("column_removed = "));
     p.column_servo_steps = std::stol(next("column_servo_steps = "));
     p.column_target_N = std::stod(next("column_target_N = "));
+    p.rest_window_steps = std::stol(next("rest_window_steps = "));
+    p.rest_last = get_numbers(next("rest_last ="), 1, where)[0];
     const std::size_t n = std::stoul(next("records = "));
     for (std::size_t k = 0; k < n; ++k) {
       p.records.push_back(from_fields(get_numbers(next("rec"), kRecordFields, where)));
@@ -364,7 +372,7 @@ void write_level_csv(const std::string& path, const std::vector<LevelResult>& L)
             {"g_level", "settlement_mm", "measured_eq2_mm", "surface_mm", "M_kPa", "sigma_mid_kPa",
              "K0", "steps", "seconds", "M_sigma_kPa", "M_eq2_kPa", "M_secant_kPa",
              "stress_error_rel", "unit_weight_kN_m3", "solid_fraction", "unbalanced_ratio",
-             "settlement_marker_mm", "M_marker_kPa"},
+             "settlement_marker_mm", "M_marker_kPa", "rest_change_um"},
             {col(L, &LevelResult::g_level), col(L, &LevelResult::settlement_m, 1e3),
              col(L, &LevelResult::measured_m, 1e3), col(L, &LevelResult::surface_m, 1e3),
              finite(col(L, &LevelResult::M_kPa)), col(L, &LevelResult::sigma_mid_kPa),
@@ -374,7 +382,8 @@ void write_level_csv(const std::string& path, const std::vector<LevelResult>& L)
              finite(col(L, &LevelResult::stress_error_rel)),
              col(L, &LevelResult::unit_weight_kN_m3), col(L, &LevelResult::solid_fraction),
              col(L, &LevelResult::ratio), finite(col(L, &LevelResult::settlement_marker_m, 1e3)),
-             finite(col(L, &LevelResult::M_marker_kPa))});
+             finite(col(L, &LevelResult::M_marker_kPa)),
+             finite(col(L, &LevelResult::rest_change_m, 1e6))});
 }
 
 plot::Style style(const std::string& label, plot::Marker mk, plot::Dash dash = plot::Dash::Solid,
@@ -555,6 +564,7 @@ void write_summary(const std::string& path, const ExperimentConfig& c, const Con
   j.set("unit_weight_kN_m3", numbers(col(L, &LevelResult::unit_weight_kN_m3)));
   j.set("solid_fraction", numbers(col(L, &LevelResult::solid_fraction)));
   j.set("unbalanced_ratio", numbers(col(L, &LevelResult::ratio)));
+  j.set("rest_change_um", numbers(col(L, &LevelResult::rest_change_m, 1e6)));
   std::vector<long> steps;
   for (const LevelResult& x : L) steps.push_back(x.steps);
   j.set("steps", Json::array(std::span<const long>(steps)));
@@ -676,11 +686,30 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
       p.started = true;
       p.level_start_step = w.step_count();
       level_t0 = now_s();
+      // the rest window in steps, a multiple of the ratio checks, from this level's first dt
+      p.rest_window_steps = 0;
+      p.rest_last = kNaN;
+      if (cc.rest_window_s > 0) {
+        const double checks = std::ceil(cc.rest_window_s / (w.dt() * double(so.check_every)));
+        p.rest_window_steps = so.check_every * std::max(1L, static_cast<long>(checks));
+      }
     }
+    RestCriterion rest;
+    rest.window_steps = p.rest_window_steps;
+    rest.tol = cc.rest_tol_m;
+    rest.measure = [&win](const World& ww) { return mean_surface_m(ww, win); };
+    rest.last = p.rest_last;
+    so.rest = &rest;
+    auto save_level = [&](long step) {
+      p.rest_last = rest.last;
+      save(step);
+    };
     so.stage = o.stage + " " + lab + " g";
     if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-    const SettleResult sr = settle(w, so, ctx, save);
+    const SettleResult sr = settle(w, so, ctx, save_level);
     if (ctx.progress) ctx.progress->end();
+    so.rest = nullptr;
+    p.rest_last = rest.last;
 
     const BedMeasure bm = measure_bed(w, win);
     LevelResult L;
@@ -707,6 +736,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     L.solid_fraction = bm.solid_fraction;
     L.ratio = sr.ratio;
     L.steps = w.step_count() - p.level_start_step;
+    L.rest_change_m = p.rest_window_steps > 0 ? rest.change : kNaN;
     L.seconds = now_s() - level_t0;
 
     const std::vector<ContactRecord> contacts = w.contacts();
@@ -737,6 +767,9 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
       m.precision(4);
       m << lab << " g: settlement " << L.settlement_m * 1e3 << " mm (Eq. 2 "
         << L.measured_m * 1e3 << " mm), K0 " << L.K0 << ", " << L.steps << " steps";
+      if (p.rest_window_steps > 0)
+        m << " (surface moved " << L.rest_change_m * 1e6 << " um over the last "
+          << p.rest_window_steps << ")";
       ctx.event(o.stage, m.str());
     }
     p.records.push_back(L);

@@ -110,6 +110,9 @@ struct LevelResult {
   double ratio = 0;             // unbalanced-force ratio at the end
   long steps = 0;               // steps this level took
   double seconds = 0;           // wall time of this level
+  // How far the central surface moved over the last rest window (consolidation.rest_window_s;
+  // NaN when that criterion is off).
+  double rest_change_m = 0;
 };
 
 struct ConsolidateResult {

@@ -1,6 +1,7 @@
 #include "experiment/stage.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -64,7 +65,19 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
     if (ctx.progress) ctx.progress->ratio(w.step_count(), ratio, o.ratio_target);
     // A falling cloud with a few hard impacts can show a small ratio too: equilibrium also
     // needs a bed that rests on its contacts (mean coordination >= min_coordination).
-    if (ratio < o.ratio_target && d.coordination >= o.min_coordination)
+    bool rest = true;
+    if (o.rest && o.rest->window_steps > 0) {
+      rest = false;
+      if (w.step_count() % o.rest->window_steps == 0) {
+        const double m = o.rest->measure(w);
+        if (std::isfinite(o.rest->last)) {
+          o.rest->change = std::fabs(m - o.rest->last);
+          rest = o.rest->change < o.rest->tol;
+        }
+        o.rest->last = m;
+      }
+    }
+    if (ratio < o.ratio_target && d.coordination >= o.min_coordination && rest)
       return {w.step_count() - start, ratio};
     if (w.step_count() - start >= o.max_steps) {
       std::ostringstream m;

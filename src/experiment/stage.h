@@ -8,6 +8,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -49,6 +50,19 @@ class Checkpointer {
   double last_ = -1e300;
 };
 
+// An extra equilibrium criterion for settle(): a measure of the world (e.g. the mean surface
+// elevation) that must change by less than `tol` over one window of `window_steps` steps (a
+// multiple of check_every; windows end at absolute step multiples).  `last` is state: the
+// measure at the previous window end; a caller that checkpoints saves and restores it, so that
+// a resumed run ends where the uninterrupted one does.
+struct RestCriterion {
+  long window_steps = 0;  // 0 = off
+  double tol = 0;
+  std::function<double(const World&)> measure;
+  double last = std::numeric_limits<double>::quiet_NaN();  // NaN: no window ended yet
+  double change = std::numeric_limits<double>::quiet_NaN();  // over the last window that ended
+};
+
 struct SettleOptions {
   std::string stage = "settle";     // for messages and progress
   double ratio_target = 0.01;       // equilibrium: unbalanced-force ratio below this
@@ -56,6 +70,7 @@ struct SettleOptions {
   long max_steps = 2000000;         // RunError beyond this
   double min_coordination = 1.0;    // and at least this many contacts per ball on average
   const DepthStiffness* stiffness = nullptr;  // refresh Eq. 13 at each check when given
+  RestCriterion* rest = nullptr;    // also wait for this measure to rest, when given
   GuardLimits guards;
 };
 

@@ -27,8 +27,9 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// A stage folder the study finished records the experiment's fingerprint; a finished stage is
-// reused only when that matches (or when none is recorded: the stage was run on its own).
+// A stage folder the study finished records the fingerprint of what it depends on (the whole
+// experiment, or stage_fingerprint for the bed's two stages); a finished stage is reused only
+// when that matches (or when none is recorded: the stage was run on its own).
 const char* kStageFingerprint = "/study.fingerprint";
 bool same_experiment(const std::string& dir, const std::string& fp) {
   if (!fs::exists(dir + kStageFingerprint)) return true;
@@ -88,26 +89,28 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
 
   // 1. the bed
   const std::string gdir = base.dir + "/generate";
-  if (generate_finished(gdir) && same_experiment(gdir, fp)) {
+  const std::string gfp = stage_fingerprint(c, Stage::Generate);
+  if (generate_finished(gdir) && same_experiment(gdir, gfp)) {
     announce("generate (finished before: reusing " + gdir + "/specimen.scarp)");
     r.generate = read_generate_result(c, gdir);
     r.generate_reused = true;
   } else {
     announce("generate");
     r.generate = run_generate(c, sub_context(base, "generate"));
-    mark_done(gdir, fp);
+    mark_done(gdir, gfp);
   }
 
   // 2. self-weight consolidation through consolidation.g_levels (a bed saved at each level)
   const std::string cdir = base.dir + "/consolidate";
-  if (consolidate_finished(cdir) && same_experiment(cdir, fp)) {
+  const std::string cfp = stage_fingerprint(c, Stage::Consolidate);
+  if (consolidate_finished(cdir) && same_experiment(cdir, cfp)) {
     announce("consolidate (finished before)");
     r.consolidate_reused = true;
   } else {
     announce("consolidate");
     r.consolidate = run_consolidate(c, sub_context(base, "consolidate"));
     r.consolidate_ran = true;
-    mark_done(cdir, fp);
+    mark_done(cdir, cfp);
   }
 
   // 3. the stiffness calibration, when asked for

@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "consolidate_bed.h"
 #include "engine/world.h"
+#include "engine/stiffness.h"
+#include "experiment/bed_measure.h"
 #include "experiment/consolidate.h"
 #include "experiment/specimen.h"
 #include "io/atomic_file.h"
@@ -224,4 +227,46 @@ TEST(Consolidate, MissingSpecimenIsAnInputError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("nope.scarp"), std::string::npos);
   }
+}
+
+// The rest criterion (consolidation.rest_window_s, rest_tol_m) makes each level wait for the
+// surface to stop after the ratio is met: more steps, a last window below the tolerance, and a
+// 40 g bed that hardly moves when settled on for ten more windows.  (On this shallow bed the
+// ratio alone happens to end near rest too; on the full 200 mm bed it ends each 10 g level after
+// 200-1000 steps, with the surface still moving.)
+TEST(Consolidate, RestCriterionWaitsForTheSurfaceToStop) {
+  const std::string bed = small_bed();
+  TempDir t("consolidate_rest");
+  ExperimentConfig c = small_config(t.str());
+  const BedWindow win = central_window(c.specimen.box_left_m, c.specimen.box_right_m,
+                                       c.consolidation.central_fraction);
+  const DepthStiffness law = depth_stiffness_from(c.contact);
+  auto further = [&](const std::string& specimen, long steps) {
+    World w = load_specimen(specimen);
+    const double s0 = mean_surface_m(w, win);
+    for (long k = 0; k < steps; k += 200) {
+      w.step(200);
+      apply_depth_stiffness(w, law);
+    }
+    return std::fabs(mean_surface_m(w, win) - s0);
+  };
+
+  const ConsolidateResult rest = run_consolidate(c, context(t.str() + "/rest"), options(bed));
+  c.consolidation.rest_window_s = 0.0;  // the ratio alone
+  const ConsolidateResult ratio = run_consolidate(c, context(t.str() + "/ratio"), options(bed));
+  ASSERT_EQ(rest.levels.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LT(rest.levels[k].rest_change_m, c.consolidation.rest_tol_m) << k;
+    EXPECT_TRUE(std::isnan(ratio.levels[k].rest_change_m)) << k;
+    EXPECT_GT(rest.levels[k].steps, ratio.levels[k].steps) << k;
+  }
+  World probe = load_specimen(t.str() + "/rest/specimen_40g.scarp");
+  const long window = 200 * std::lround(std::ceil(c.consolidation.rest_window_s / (probe.dt() * 200)));
+  const double moved_rest = further(t.str() + "/rest/specimen_40g.scarp", 10 * window);
+  const double moved_ratio = further(t.str() + "/ratio/specimen_40g.scarp", 10 * window);
+  std::printf("40 g: steps %ld (rest) vs %ld (ratio); settlement %.4f vs %.4f mm; moved after: "
+              "%.3f vs %.3f um\n",
+              rest.levels[2].steps, ratio.levels[2].steps, rest.levels[2].settlement_m * 1e3,
+              ratio.levels[2].settlement_m * 1e3, moved_rest * 1e6, moved_ratio * 1e6);
+  EXPECT_LT(moved_rest, 5 * c.consolidation.rest_tol_m);
 }
