@@ -93,16 +93,26 @@ StressTensor pfc_circle_stress(std::span<const ContactRecord> contacts, Values x
 
 std::vector<StressSample> vertical_stress_profile(std::span<const ContactRecord> contacts,
                                                   Values x_m, Values y_m, Values r_m,
-                                                  double column_x_m, Values sample_y_m,
+                                                  Values column_x_m, Values sample_y_m,
                                                   double radius_m, double surface_y_m,
                                                   double gamma_kN_m3, double g_level,
                                                   StressMethod method) {
+  if (column_x_m.empty()) throw std::invalid_argument("vertical_stress_profile: no columns");
   std::vector<StressSample> out;
+  const double n = static_cast<double>(column_x_m.size());
   for (double yk : sample_y_m) {
-    const Circle c{column_x_m, yk, radius_m};
-    const StressTensor t = method == StressMethod::PfcCircle
-                               ? pfc_circle_stress(contacts, x_m, y_m, r_m, c)
-                               : contact_stress(contacts, c);
+    StressTensor t;
+    for (double xc : column_x_m) {
+      const Circle c{xc, yk, radius_m};
+      const StressTensor one = method == StressMethod::PfcCircle
+                                   ? pfc_circle_stress(contacts, x_m, y_m, r_m, c)
+                                   : contact_stress(contacts, c);
+      t.xx_Pa += one.xx_Pa / n;
+      t.xy_Pa += one.xy_Pa / n;
+      t.yx_Pa += one.yx_Pa / n;
+      t.yy_Pa += one.yy_Pa / n;
+      t.contacts += one.contacts;
+    }
     StressSample s;
     s.y_m = yk;
     s.depth_m = surface_y_m - yk;

@@ -69,9 +69,11 @@ StressTensor contact_stress(std::span<const ContactRecord> contacts, const Rect&
 StressTensor pfc_circle_stress(std::span<const ContactRecord> contacts, Values x_m, Values y_m,
                                Values r_m, const Circle& region);
 
-// Vertical stress profile from a column of measurement circles of radius radius_m centred at
-// (x_m, y_k): sigma_v = yy, sigma_h = xx, K0 = sigma_h / sigma_v, compared with the geostatic
-// gamma N D (D = surface_y_m - y_k; gamma the measured bulk unit weight at 1 g, kN/m^3).
+// Vertical stress profile from columns of measurement circles of radius radius_m centred at
+// (column_x_m[c], y_k): at each y_k the stress tensors of the circles (one per column) are
+// averaged; sigma_v = yy, sigma_h = xx, K0 = sigma_h / sigma_v of the mean tensor, compared
+// with the geostatic gamma N D (D = surface_y_m - y_k; gamma the measured bulk unit weight at
+// 1 g, kN/m^3).  `contacts` of a sample counts the contacts of all its circles.
 enum class StressMethod { ContactPoint, PfcCircle };
 struct StressSample {
   double y_m = kNaN, depth_m = kNaN;
@@ -82,7 +84,7 @@ struct StressSample {
 };
 std::vector<StressSample> vertical_stress_profile(std::span<const ContactRecord> contacts,
                                                   Values x_m, Values y_m, Values r_m,
-                                                  double column_x_m, Values sample_y_m,
+                                                  Values column_x_m, Values sample_y_m,
                                                   double radius_m, double surface_y_m,
                                                   double gamma_kN_m3, double g_level,
                                                   StressMethod method = StressMethod::PfcCircle);

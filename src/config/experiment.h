@@ -58,6 +58,7 @@ struct ConsolidationConfig {       // [consolidation]  (MODEL.md section 7)
   double central_fraction = 0.6;   // settlement = mean over this central part of the bed width
   double measure_radius_m = 0.015; // stress measurement circles
   int profile_points = 9;          // stress-profile depths
+  int profile_columns = 5;         // circles side by side (one diameter apart) averaged per depth
   // [decision] a level is in equilibrium when the ratio is below specimen.settle_ratio AND the
   // central surface moved less than rest_tol_m over the last rest_window_s: in a deep bed the
   // extra weight of a 10 g step is only ~1 % of the mean contact force, so the ratio alone is

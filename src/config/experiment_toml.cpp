@@ -108,6 +108,7 @@ void for_each_field(C& c, V&& v) {
   v("consolidation", "central_fraction", g.central_fraction, Rule{.lo = 0, .hi = 1, .lo_open = true});
   v("consolidation", "measure_radius_m", g.measure_radius_m, positive("m"));
   v("consolidation", "profile_points", g.profile_points, at_least(1));
+  v("consolidation", "profile_columns", g.profile_columns, at_least(1));
   v("consolidation", "rest_window_s", g.rest_window_s, nonneg("s"));
   v("consolidation", "rest_tol_m", g.rest_tol_m, positive("m"));
 

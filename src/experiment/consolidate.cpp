@@ -608,6 +608,17 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     right = r.column_x_m + 0.5 * o.column_width_m;
   }
   const BedWindow win = central_window(left, right, cc.central_fraction);
+  // the stress-profile columns: profile_columns circles, one diameter apart, centred
+  std::vector<double> profile_x;
+  for (int k = 0; k < cc.profile_columns; ++k)
+    profile_x.push_back(r.column_x_m +
+                        (k - 0.5 * (cc.profile_columns - 1)) * 2.0 * cc.measure_radius_m);
+  if (2.0 * cc.measure_radius_m * cc.profile_columns > cc.central_fraction * (right - left) * (1 + 1e-12))
+    throw InputError("consolidation.profile_columns = " + std::to_string(cc.profile_columns) +
+                     " circles of consolidation.measure_radius_m = " + g_label(cc.measure_radius_m) +
+                     " m are wider than the central part of the bed (" +
+                     g_label(cc.central_fraction * (right - left)) +
+                     " m, consolidation.central_fraction of its width); use fewer or smaller");
   const double top = 3.0 * info.height_m + 0.05;
   const std::string where = ctx.dir + "/" + o.stage;
 
@@ -743,7 +754,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     const std::vector<double> ys =
         profile_elevations(bm.surface_m, cc.measure_radius_m, cc.profile_points);
     std::vector<StressSample> prof = analysis::vertical_stress_profile(
-        contacts, w.x(), w.y(), w.radius(), r.column_x_m, ys, cc.measure_radius_m, bm.surface_m,
+        contacts, w.x(), w.y(), w.radius(), profile_x, ys, cc.measure_radius_m, bm.surface_m,
         bm.unit_weight_kN_m3, g, analysis::StressMethod::PfcCircle);
     const ProfileStats ps = profile_stats(prof);
     L.K0 = ps.K0;

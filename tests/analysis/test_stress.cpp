@@ -167,16 +167,40 @@ TEST(Stress, VerticalProfileMatchesGeostaticAndK0) {
   const double gamma = unit_weight_kN_m3(rho, kPi / 4.0);  // solid fraction of the packing
   const double surface = (n - 1) * d + a;
   const std::vector<double> ys = {0.03, 0.06, 0.09, 0.12, 0.15};
+  const std::vector<double> one = {30 * d}, three = {14 * d, 30 * d, 46 * d};
   for (StressMethod m : {StressMethod::PfcCircle, StressMethod::ContactPoint}) {
-    const auto prof = vertical_stress_profile(L.c, L.x, L.y, L.r, 30 * d, ys, 8 * d, surface,
-                                              gamma, N, m);
-    ASSERT_EQ(prof.size(), ys.size());
-    for (const StressSample& s : prof) {
-      EXPECT_NEAR(s.depth_m, surface - s.y_m, 1e-15);
-      EXPECT_NEAR(s.geostatic_kPa, gamma * N * s.depth_m, 1e-12);
-      EXPECT_NEAR(s.sigma_v_kPa, s.geostatic_kPa, 0.04 * s.geostatic_kPa);
-      EXPECT_NEAR(s.K0, K0, 0.04);
-      EXPECT_NEAR(s.tau_kPa, 0.0, 1e-9);
+    for (const auto* cols : {&one, &three}) {
+      const auto prof = vertical_stress_profile(L.c, L.x, L.y, L.r, *cols, ys, 8 * d, surface,
+                                                gamma, N, m);
+      ASSERT_EQ(prof.size(), ys.size());
+      for (const StressSample& s : prof) {
+        EXPECT_NEAR(s.depth_m, surface - s.y_m, 1e-15);
+        EXPECT_NEAR(s.geostatic_kPa, gamma * N * s.depth_m, 1e-12);
+        EXPECT_NEAR(s.sigma_v_kPa, s.geostatic_kPa, 0.04 * s.geostatic_kPa);
+        EXPECT_NEAR(s.K0, K0, 0.04);
+        EXPECT_NEAR(s.tau_kPa, 0.0, 1e-9);
+      }
+    }
+    // several columns: the mean of the single-column tensors, contacts summed
+    const auto all = vertical_stress_profile(L.c, L.x, L.y, L.r, three, ys, 8 * d, surface,
+                                             gamma, N, m);
+    for (std::size_t k = 0; k < ys.size(); ++k) {
+      double sv = 0, sh = 0;
+      std::size_t nc = 0;
+      for (double xc : three) {
+        const std::vector<double> c1 = {xc};
+        const auto p = vertical_stress_profile(L.c, L.x, L.y, L.r, c1, ys, 8 * d, surface,
+                                               gamma, N, m);
+        sv += p[k].sigma_v_kPa / 3;
+        sh += p[k].sigma_h_kPa / 3;
+        nc += p[k].contacts;
+      }
+      EXPECT_NEAR(all[k].sigma_v_kPa, sv, 1e-9 * sv);
+      EXPECT_NEAR(all[k].sigma_h_kPa, sh, 1e-9 * sh);
+      EXPECT_NEAR(all[k].K0, sh / sv, 1e-9);
+      EXPECT_EQ(all[k].contacts, nc);
     }
   }
+  EXPECT_THROW(vertical_stress_profile(L.c, L.x, L.y, L.r, {}, ys, 8 * d, surface, gamma, N),
+               std::invalid_argument);
 }

@@ -48,7 +48,7 @@ std::string small_toml(const fs::path& out_dir, const std::string& extra = "") {
          "[specimen]\nbox_left_m = -0.03\nbox_right_m = 0.03\nheight_m = 0.04\nlayers = 6\n"
          "disks_per_layer = 95\nmarker_spacing_m = 0.01\nmarker_thickness_m = 0.002\n"
          "[consolidation]\ng_levels = [1, 20, 40]\nmeasure_radius_m = 0.006\n"
-         "profile_points = 7\n" +
+         "profile_points = 7\nprofile_columns = 1\n" +
          extra + "[fault]\ng_levels = [40]\nscan_x_min_m = -0.03\nscan_x_max_m = 0.03\n" +
          "[output]\nvtk = false\nfigures = false\ndir = \"" + out_dir.string() + "\"\n";
 }

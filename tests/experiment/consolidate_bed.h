@@ -32,6 +32,7 @@ inline ExperimentConfig small_config(const std::string& out_dir) {
   c.specimen.marker_thickness_m = 0.002;
   c.consolidation.g_levels = {1, 20, 40};
   c.consolidation.measure_radius_m = 0.006;
+  c.consolidation.profile_columns = 1;
   c.consolidation.profile_points = 7;
   c.fault.g_levels = {40};
   c.output.dir = out_dir;

@@ -38,6 +38,7 @@ inline ExperimentConfig tiny_config(const std::string& out_dir) {
   c.specimen.marker_thickness_m = 0.003;
   c.consolidation.g_levels = {1, 2, 4};
   c.consolidation.measure_radius_m = 0.006;
+  c.consolidation.profile_columns = 1;
   c.fault.g_levels = {1};
   c.fault.throw_m = 0.003;
   c.fault.speed_m_s = 0.05;

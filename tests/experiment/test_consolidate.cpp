@@ -270,3 +270,21 @@ TEST(Consolidate, RestCriterionWaitsForTheSurfaceToStop) {
               ratio.levels[2].settlement_m * 1e3, moved_rest * 1e6, moved_ratio * 1e6);
   EXPECT_LT(moved_rest, 5 * c.consolidation.rest_tol_m);
 }
+
+TEST(Consolidate, ProfileColumnsWiderThanTheBedAreAnInputError) {
+  const std::string bed = small_bed();
+  TempDir t("consolidate_columns");
+  ExperimentConfig c = small_config(t.str());
+  c.consolidation.profile_columns = 5;  // 5 x 12 mm > 0.6 x 60 mm
+  try {
+    run_consolidate(c, context(t.str() + "/x"), options(bed));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("consolidation.profile_columns = 5 circles", 0), 0u) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  c.consolidation.profile_columns = 3;  // 36 mm: fits exactly
+  const ConsolidateResult r = run_consolidate(c, context(t.str() + "/y"), options(bed));
+  EXPECT_GT(r.profiles.back().front().contacts, 0u);
+}
