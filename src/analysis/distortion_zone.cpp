@@ -39,7 +39,7 @@ std::vector<LayerHinges> layer_hinges_from_disks(Values x0_m, Values y0_m, Value
 }
 
 DistortionZone distortion_zone(std::span<const LayerHinges> layers,
-                               std::size_t top_layers_for_dip) {
+                               std::size_t top_layers_for_dip, double dip_max_elevation_m) {
   DistortionZone z;
   for (const LayerHinges& l : layers) {
     if (!l.hinges.found()) continue;
@@ -77,10 +77,12 @@ DistortionZone distortion_zone(std::span<const LayerHinges> layers,
     }
   }
   if (nb) z.mean_band_width_m = sb / static_cast<double>(nb);
-  const std::size_t k = std::min(top_layers_for_dip, z.levels.size());
+  std::size_t below = 0;  // the levels eligible for the dip: the lowest `below` ones
+  while (below < z.levels.size() && z.levels[below].elevation_m <= dip_max_elevation_m) ++below;
+  const std::size_t k = std::min(top_layers_for_dip, below);
   if (k >= 2) {
     std::vector<double> xs, ys;
-    for (std::size_t q = z.levels.size() - k; q < z.levels.size(); ++q) {
+    for (std::size_t q = below - k; q < below; ++q) {
       xs.push_back(z.levels[q].centre_x_m);
       ys.push_back(z.levels[q].centre_y_m);
     }

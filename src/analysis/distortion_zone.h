@@ -16,7 +16,7 @@
 //
 // Near-surface dip of the rupture [decision]: the straight line x = a + b y fitted by least
 // squares through the zone centres of the top k layers (default 3; k = 2 is the line through
-// two centres); its angle from horizontal in degrees, measured from the +x (footwall) side, as
+// two centres) at or below dip_max_elevation_m; its angle from horizontal in degrees, measured from the +x (footwall) side, as
 // the fault dip beta is: 90 vertical, < 90 rising toward the footwall (the rupture "curving out
 // over the footwall" gives a smaller angle than 60 near the surface), > 90 leaning back over
 // the hanging wall.
@@ -84,8 +84,12 @@ std::vector<LayerHinges> layer_hinges_from_disks(Values x0_m, Values y0_m, Value
                                                  Values y1_m, std::span<const int> tag,
                                                  Values xe_m, const HingeOptions& opt = {});
 
+// dip_max_elevation_m: only layers whose nominal elevation is at most this enter the dip fit
+// (the study leaves out the marker layer at the free surface: its hanging-wall hinge is the
+// broad bend where the surface starts to fall, not the rupture).
 DistortionZone distortion_zone(std::span<const LayerHinges> layers,
-                               std::size_t top_layers_for_dip = 3);
+                               std::size_t top_layers_for_dip = 3,
+                               double dip_max_elevation_m = kInf);
 
 // x of the upper (hanging-wall-side) or lower (footwall-side) bound at elevation y (linear in y
 // between hinges; NaN outside the bound's elevation range).

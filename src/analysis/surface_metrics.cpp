@@ -56,42 +56,28 @@ SurfaceMetrics surface_metrics(Values x_m, Values dy_m, const SurfaceMetricsOpti
   if (std::isfinite(m.plateau_uplift_m)) {
     const double tol = std::max(o.edge_fraction * std::fabs(m.plateau_uplift_m),
                                 o.edge_tolerance_m);
-    // hanging-wall edge: from the last valid sample of the plateau window toward +x
-    std::size_t a = n;
+    // Both edges: walking outward from the scarp, the first valid sample back within tol of
+    // the level on that side; the edge is the crossing between it and the sample before.
+    auto edge = [&](std::size_t from, int dir, double level, double stop_x) {
+      std::size_t prev = from;
+      for (std::size_t k = from;;) {
+        if (dir < 0 ? k == 0 : k + 1 >= n) return kNaN;
+        k = dir < 0 ? k - 1 : k + 1;
+        if (dir < 0 ? x_m[k] < stop_x : x_m[k] > stop_x) return kNaN;
+        if (!std::isfinite(ys[k])) continue;
+        if (std::fabs(ys[k] - level) <= tol)
+          return crossing(x_m[k], ys[k], x_m[prev], ys[prev], level, tol);
+        prev = k;
+      }
+    };
+    std::size_t ks = n;  // the scarp's sample
     for (std::size_t k = 0; k < n; ++k)
-      if (x_m[k] >= o.plateau_x_min_m && x_m[k] <= o.plateau_x_max_m && std::isfinite(ys[k]))
-        a = k;
-    if (a < n) {
-      std::size_t prev = a;
-      for (std::size_t k = a + 1; k < n && x_m[k] < o.far_field_x_min_m; ++k) {
-        if (!std::isfinite(ys[k])) continue;
-        if (std::fabs(ys[k] - plateau) > tol) {
-          m.zone_start_x_m = std::fabs(ys[prev] - plateau) > tol
-                                 ? x_m[k]
-                                 : crossing(x_m[prev], ys[prev], x_m[k], ys[k], plateau, tol);
-          break;
-        }
-        prev = k;
-      }
-    }
-    // footwall edge: from the first valid sample of the far-field window toward -x
-    std::size_t b = n;
-    for (std::size_t k = n; k-- > 0;)
-      if (x_m[k] >= o.far_field_x_min_m && x_m[k] <= o.far_field_x_max_m && std::isfinite(ys[k]))
-        b = k;
-    if (b < n) {
-      const double fw = m.footwall_level_m;
-      std::size_t prev = b;
-      for (std::size_t k = b; k-- > 0 && x_m[k] > o.plateau_x_max_m;) {
-        if (!std::isfinite(ys[k])) continue;
-        if (std::fabs(ys[k] - fw) > tol) {
-          m.zone_end_x_m = std::fabs(ys[prev] - fw) > tol
-                               ? x_m[k]
-                               : crossing(x_m[prev], ys[prev], x_m[k], ys[k], fw, tol);
-          break;
-        }
-        prev = k;
-      }
+      if (x_m[k] == m.scarp_x_m) ks = k;
+    if (ks < n && std::isfinite(ys[ks])) {
+      if (std::fabs(ys[ks] - plateau) > tol)
+        m.zone_start_x_m = edge(ks, -1, plateau, o.plateau_x_min_m);
+      if (std::fabs(ys[ks] - m.footwall_level_m) > tol)
+        m.zone_end_x_m = edge(ks, +1, m.footwall_level_m, o.far_field_x_max_m);
     }
     m.zone_width_m = m.zone_end_x_m - m.zone_start_x_m;
   }

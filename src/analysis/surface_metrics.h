@@ -17,12 +17,14 @@
 //     (dimensionless; the initial surface is flat, so this is also the surface's max slope).
 //   * Deformation zone at the surface: tol = max(edge_fraction * |uplift|, edge_tolerance_m)
 //     (default 2 %: the zone is where dy is between 2 % and 98 % of the plateau).  Its
-//     hanging-wall edge ("where the deformation begins", the paper's x ~ -60 mm) is the first x,
-//     walking from the plateau window toward +x, where the smoothed dy departs from the plateau
-//     level by more than tol; its footwall edge the first x, walking from the far-field window
-//     toward -x, where it departs from the footwall level by more than tol (both interpolated
-//     linearly between samples; NaN if the walk reaches the other window).  Walking outward
-//     from the undisturbed parts keeps a bulge at the scarp inside the zone.
+//     hanging-wall edge ("where the deformation begins", the paper's x ~ -60 mm) is found
+//     walking from the scarp toward -x: the first x where the smoothed dy is back within tol of
+//     the plateau level; its footwall edge walking from the scarp toward +x, the first x where
+//     dy is back within tol of the footwall level (both interpolated linearly between samples;
+//     NaN if the walk leaves the plateau or far-field window first).  Walking out from the
+//     scarp, not in from the windows, keeps grain-scale bumps of the hanging wall and the
+//     footwall (about 1 mm on these beds, as large as tol) from ending the walk early; the
+//     price is that a bulge beyond the first return to the footwall level is left outside.
 //   * Slope zone: the outermost x where |d(dy)/dx| exceeds slope_threshold (default 0.01).
 //   * Equivalent width = |uplift| / max|d(dy)/dx| (exactly the width of a linear ramp; tends
 //     to 0 for a sharp step; 2w for the profile (P/2)(1 - tanh(x/w))).

@@ -961,11 +961,21 @@ std::string fingerprint(const ExperimentConfig& config) {
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
   const auto keep = [stage](std::string_view table, std::string_view key) {
     if (table == "specimen" || table == "contact") return true;
-    if (stage == Stage::Generate) return false;
-    return table == "consolidation" || (table == "calibration" && key != "enabled");
+    switch (stage) {
+      case Stage::Generate: return false;
+      case Stage::Consolidate:
+        return table == "consolidation" || (table == "calibration" && key != "enabled");
+      case Stage::Fault:  // the bed's path to N g, not what consolidation measured on the way
+        return table == "fault" ||
+               (table == "consolidation" && key != "measure_radius_m" &&
+                key != "profile_points" && key != "profile_columns");
+    }
+    return true;
   };
-  return fnv1a_hex(std::string("scarp-stage-fingerprint-v1 ") +
-                   (stage == Stage::Generate ? "generate" : "consolidate") + "\n" +
+  const char* name = stage == Stage::Generate      ? "generate"
+                     : stage == Stage::Consolidate ? "consolidate"
+                                                   : "fault";
+  return fnv1a_hex(std::string("scarp-stage-fingerprint-v1 ") + name + "\n" +
                    dump_impl(config, keep));
 }
 

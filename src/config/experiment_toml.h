@@ -39,10 +39,12 @@ std::string dump_experiment(const ExperimentConfig& config);
 std::string fingerprint(const ExperimentConfig& config);
 
 // The same for the settings one stage of the study depends on, so that a finished stage is
-// reused when only later stages' settings change: Generate: [specimen] and [contact];
+// reused when only other stages' settings change: Generate: [specimen] and [contact];
 // Consolidate: those, [consolidation] and [calibration] but calibration.enabled (its Eq. 2
-// comparison uses calibration.B_kPa and m).
-enum class Stage { Generate, Consolidate };
+// comparison uses calibration.B_kPa and m); Fault (each g-level's run): [specimen],
+// [contact], [fault] and the [consolidation] keys that shape the bed (not measure_radius_m,
+// profile_points, profile_columns, which only say what consolidation measures).
+enum class Stage { Generate, Consolidate, Fault };
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage);
 
 }  // namespace scarp

@@ -534,7 +534,9 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   const std::vector<double> grid =
       analysis::uniform_samples(win.hinges.x_min_m, win.hinges.x_max_m, win.hinge_grid_m);
   a.hinges = analysis::layer_hinges_from_disks(m.x0, m.y0, m.x1, m.y1, m.tag, grid, win.hinges);
-  a.zone = analysis::distortion_zone(a.hinges);
+  // the surface marker layer (within half a spacing of the top) stays out of the dip fit
+  a.zone = analysis::distortion_zone(
+      a.hinges, 3, c.specimen.height_m - 0.5 * c.specimen.marker_spacing_m);
   a.curves_over_footwall =
       std::isfinite(a.zone.near_surface_dip_deg) && a.zone.near_surface_dip_deg < a.dip_deg;
 

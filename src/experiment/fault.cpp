@@ -464,7 +464,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   fs::create_directories(ctx.dir);
   const double N = o.g_level;
   const std::string stage = fault_dir_name(N);
-  const std::string fp = fingerprint(c);
+  const std::string fp = stage_fingerprint(c, Stage::Fault);
   if (fault_finished(ctx.dir, fp) && o.specimen.empty()) {
     FaultResult r = read_fault_result(ctx.dir);
     ctx.event(stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");

@@ -132,7 +132,7 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   for (double g : gs) {
     const std::string sub = fault_dir_name(g);
     const std::string dir = base.dir + "/" + sub;
-    if (fault_finished(dir, fp)) {
+    if (fault_finished(dir, stage_fingerprint(c, Stage::Fault))) {
       announce(sub + " (finished before)");
       r.faults.push_back(read_fault_result(dir));
       continue;

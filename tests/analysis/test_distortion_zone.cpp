@@ -73,6 +73,16 @@ TEST(DistortionZone, RuptureCurvingOverTheFootwallFlattensTheNearSurfaceDip) {
   EXPECT_NEAR(z.near_surface_dip_deg, 45.0, 1e-9);
   EXPECT_NEAR(distortion_zone(layers, 2).near_surface_dip_deg, 45.0, 1e-9);
   EXPECT_TRUE(std::isnan(distortion_zone(std::vector<LayerHinges>{}).near_surface_dip_deg));
+  // the surface layer's hanging-wall hinge far back over the hanging wall would make the line
+  // lean back (> 90); left out by dip_max_elevation_m, the dip is that of the layers below
+  layers[9].hinges.hanging_wall.x_m -= 0.15;
+  EXPECT_GT(distortion_zone(layers, 3).near_surface_dip_deg, 90.0);
+  EXPECT_NEAR(distortion_zone(layers, 3, 0.19).near_surface_dip_deg, 45.0, 1e-9);
+  // layers 8, 7 and 6 (0.16, 0.14, 0.12 m): one of them on the 60 degree part
+  const double d3 = distortion_zone(layers, 3, 0.17).near_surface_dip_deg;
+  EXPECT_GT(d3, 45.0);
+  EXPECT_LT(d3, 60.0);
+  EXPECT_EQ(distortion_zone(layers, 3, 0.19).levels.size(), 9u);  // the bounds keep every layer
 }
 
 TEST(DistortionZone, LayerHingesFromShapes) {

@@ -97,3 +97,21 @@ TEST(SurfaceMetrics, HorizontalStrainOfUniformStretchAndShortening) {
   const HorizontalStrain hs = horizontal_strain(x0, x1, s, 0.012, sel);
   EXPECT_NEAR(hs.strain[5], e, 1e-10);
 }
+
+// Grain-scale bumps on the plateau and the footwall, as large as tol (1.5 x), do not end the
+// zone early: its edges are still the tanh profile's 2 % / 98 % points.
+TEST(SurfaceMetrics, BumpsOutsideTheZoneDoNotMoveItsEdges) {
+  const double P = 0.05, x0 = 0.12, w = 0.03;
+  const auto x = uniform_samples(-0.15, 0.85, 0.002);
+  auto dy = tanh_profile(x, P, x0, w);
+  const double tol = 0.02 * P, z = std::atanh(0.96);
+  for (std::size_t k = 0; k < x.size(); ++k)  // 20 mm bumps away from the zone
+    if (std::fabs(x[k] - x0) > z * w + 0.03)
+      dy[k] += 1.5 * tol * std::sin(2 * 3.141592653589793 * x[k] / 0.02);
+  SurfaceMetricsOptions o;
+  o.smoothing_half_width_m = 0.005;
+  const SurfaceMetrics m = surface_metrics(x, dy, o);
+  EXPECT_NEAR(m.plateau_uplift_m, P, 0.03 * P);
+  EXPECT_NEAR(m.zone_start_x_m, x0 - z * w, 3e-3);
+  EXPECT_NEAR(m.zone_end_x_m, x0 + z * w, 3e-3);
+}

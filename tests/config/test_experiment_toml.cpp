@@ -400,3 +400,32 @@ TEST(ExperimentToml, PrivateUseCharactersDoNotBecomeBadCodePoints) {
             "is not allowed in an experiment file");
   EXPECT_EQ(error_of("# \U000F0BCA\n").rfind("exp.toml:1:3: a character from U+F0000", 0), 0u);
 }
+
+TEST(ExperimentToml, StageFingerprintsCoverWhatEachStageDependsOn) {
+  const ExperimentConfig base;
+  auto fps = [](const ExperimentConfig& c) {
+    return std::vector<std::string>{stage_fingerprint(c, Stage::Generate),
+                                    stage_fingerprint(c, Stage::Consolidate),
+                                    stage_fingerprint(c, Stage::Fault), fingerprint(c)};
+  };
+  const auto b = fps(base);
+  EXPECT_NE(b[0], b[1]);
+  EXPECT_NE(b[1], b[2]);
+  auto changed = [&](auto edit) {
+    ExperimentConfig c = base;
+    edit(c);
+    const auto f = fps(c);
+    std::string s;
+    for (int k = 0; k < 4; ++k) s += f[k] != b[k] ? '1' : '0';
+    return s;  // generate, consolidate, fault, whole experiment
+  };
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.specimen.seed += 1; }), "1111");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.contact.friction = 0.5; }), "1111");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.consolidation.rest_tol_m = 2e-6; }), "0111");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.consolidation.profile_columns = 3; }), "0101");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.calibration.B_kPa = 5000; }), "0101");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.calibration.enabled = true; }), "0001");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.dip_deg = 45; }), "0011");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.threads = 7; }), "0000");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.output.dir = "elsewhere"; }), "0000");
+}

@@ -318,13 +318,13 @@ TEST(FaultStage, AFinishedRunOfAnotherExperimentIsRedone) {
   c.fault.snapshot_throws_m = {};
   const std::string dir = t.str() + "/fault-1g";
   const FaultResult a = fault_tiny(c, 1.0, dir);
-  EXPECT_TRUE(fault_finished(dir, fingerprint(c)));
+  EXPECT_TRUE(fault_finished(dir, stage_fingerprint(c, Stage::Fault)));
   c.fault.throw_m = 0.002;  // another experiment in the same folder (a forced run)
-  EXPECT_FALSE(fault_finished(dir, fingerprint(c)));
+  EXPECT_FALSE(fault_finished(dir, stage_fingerprint(c, Stage::Fault)));
   const FaultResult b = fault_tiny(c, 1.0, dir);
   EXPECT_FALSE(b.skipped);
   EXPECT_NEAR(b.final_throw_m, 0.002, 1e-6);
-  EXPECT_TRUE(fault_finished(dir, fingerprint(c)));
+  EXPECT_TRUE(fault_finished(dir, stage_fingerprint(c, Stage::Fault)));
 }
 
 TEST(Examples, LoadWithTheStrictLoader) {
@@ -337,9 +337,13 @@ TEST(Examples, LoadWithTheStrictLoader) {
     EXPECT_EQ(c.specimen.height_m, 0.200) << f;
     EXPECT_EQ(c.fault.g_levels.back(), 80.0) << f;
   }
-  // the full study is the paper's: every table at its default (the fingerprint of the defaults)
+  // the full study is the paper's: every table at its default (the fingerprint of the
+  // defaults) but the deposition damping (0.1: examples/full-study.toml says why)
   ExperimentConfig full = load_experiment(std::string(SCARP_SOURCE_DIR) + "/examples/full-study.toml");
-  EXPECT_EQ(fingerprint(full), fingerprint(ExperimentConfig{}));
+  ExperimentConfig paper;
+  EXPECT_NE(fingerprint(full), fingerprint(paper));
+  paper.specimen.deposition_damping = 0.1;
+  EXPECT_EQ(fingerprint(full), fingerprint(paper));
 }
 
 TEST(FaultCli, NoBedIsOneLineError) {
