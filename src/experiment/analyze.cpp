@@ -147,7 +147,12 @@ AnalysisWindows analysis_windows(const ExperimentConfig& c, double dmax) {
   w.hinges.x_min_m = std::max(wall4, c.fault.scan_x_min_m) + h;
   w.hinges.x_max_m = std::min(R, c.fault.scan_x_max_m) - h;
   w.hinges.left_hinge_concave_down = c.fault.sense != "normal";
+  // An increment of 2.5 mm is as small as the grain-scale bumps of the surface (disks up to
+  // 3 mm): smoothed over only 3.4 D50 its slopes are the bumps', which made every run "reach
+  // the surface" at the first increment.  Over H/10 a buried fault's increment (spread over
+  // about H) stays wide and an outcropping band's (tens of mm) still falls under H/4.
   w.outcrop.metrics = w.metrics;
+  w.outcrop.metrics.smoothing_half_width_m = std::max(h, 0.1 * H);
   w.outcrop.max_width_m = 0.25 * H;
   w.hinge_grid_m = std::max(1e-4, std::min(0.001, dmax / 3.0));
   w.strain_cutoff_m = 2.0 * dmax;
@@ -682,6 +687,7 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   j.set("measured", std::move(me));
   Json op = Json::object();
   set_length(op, "smoothing_half_width", win.metrics.smoothing_half_width_m, N);
+  set_length(op, "outcrop_smoothing_half_width", win.outcrop.metrics.smoothing_half_width_m, N);
   set_length(op, "plateau_x_min", win.metrics.plateau_x_min_m, N);
   set_length(op, "plateau_x_max", win.metrics.plateau_x_max_m, N);
   set_length(op, "far_field_x_min", win.metrics.far_field_x_min_m, N);
