@@ -38,6 +38,14 @@ SettleOptions options() {
   return o;
 }
 
+RestCriterion decaying_rest() {
+  RestCriterion rest;
+  rest.window_steps = 1000;
+  rest.tol = 1e-6;
+  rest.measure = decaying;
+  return rest;
+}
+
 struct Stop {};
 
 }  // namespace
@@ -52,10 +60,7 @@ TEST(Settle, RatioAloneReturnsAtTheFirstQuietCheck) {
 
 TEST(Settle, RestCriterionWaitsForTheMeasureToStop) {
   World w = disk_on_floor();
-  RestCriterion rest;
-  rest.window_steps = 1000;
-  rest.tol = 1e-6;
-  rest.measure = decaying;
+  RestCriterion rest = decaying_rest();
   SettleOptions o = options();
   o.rest = &rest;
   settle(w, o, StageContext{}, {});
@@ -67,18 +72,14 @@ TEST(Settle, RestCriterionWaitsForTheMeasureToStop) {
 
 TEST(Settle, RestCriterionResumesExactly) {
   World a = disk_on_floor();
-  RestCriterion ra;
-  ra.window_steps = 1000;
-  ra.tol = 1e-6;
-  ra.measure = decaying;
+  RestCriterion ra = decaying_rest();
   SettleOptions oa = options();
   oa.rest = &ra;
   settle(a, oa, StageContext{}, {});
 
   // b stops at the checkpoint of step 5400 (inside a window), saving the world and `last`
   World b = disk_on_floor();
-  RestCriterion rb = ra;
-  rb.last = std::numeric_limits<double>::quiet_NaN();
+  RestCriterion rb = decaying_rest();
   SettleOptions ob = options();
   ob.rest = &rb;
   std::string saved;
@@ -99,7 +100,7 @@ TEST(Settle, RestCriterionResumesExactly) {
   World c = disk_on_floor();
   std::istringstream in(saved);
   c.load_state(in);
-  RestCriterion rc = ra;
+  RestCriterion rc = decaying_rest();
   rc.last = saved_last;
   SettleOptions oc = options();
   oc.rest = &rc;
