@@ -21,8 +21,8 @@ struct Contact {
   double fn, nx, ny;
 };
 
-inline Contact contact(const Hot& a, const Hot& b, double kn, double ks, double mu,
-                       double fs_old, double h) {
+inline Contact contact(const Hot& a, const Hot& b, double mu, double fs_old, double h) {
+  const double kn = law::series(a.kn, b.kn), ks = law::series(a.ks, b.ks);
   const double dx = b.x - a.x, dy = b.y - a.y, rs = a.r + b.r;
   const double d2 = std::max(dx * dx + dy * dy, 1e-300);
   const double d = std::sqrt(d2), inv = 1.0 / d;
@@ -40,7 +40,7 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
                              std::size_t k1, double h) {
   for (std::size_t k = k0; k < k1; ++k) {
     const int i = p.i[k], j = p.j[k];
-    const Contact c = contact(hot[i], hot[j], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
+    const Contact c = contact(hot[i], hot[j], p.mu[k], p.fs[k], h);
     p.fs[k] = c.fs;
     if (p.fn) {
       p.fn[k] = c.fn;
@@ -61,7 +61,7 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
 void store_pairs_scalar(const Hot* hot, const PairList& p, std::size_t k0, std::size_t k1,
                         double h, double* fx, double* fy, double* ti, double* tj) {
   for (std::size_t k = k0; k < k1; ++k) {
-    const Contact c = contact(hot[p.i[k]], hot[p.j[k]], p.kn[k], p.ks[k], p.mu[k], p.fs[k], h);
+    const Contact c = contact(hot[p.i[k]], hot[p.j[k]], p.mu[k], p.fs[k], h);
     p.fs[k] = c.fs;
     p.fn[k] = c.fn;
     p.nx[k] = c.nx;
@@ -88,9 +88,9 @@ __attribute__((target("avx2"))) inline void transpose4(__m256d& a, __m256d& b, _
   d = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
-// Loads the hot records of four balls as eight lane vectors (x, y, vx, vy, w, r, -, -).
+// Loads the hot records of four balls as eight lane vectors (x, y, vx, vy, w, r, kn, ks).
 struct Lanes {
-  __m256d x, y, vx, vy, w, r;
+  __m256d x, y, vx, vy, w, r, kn, ks;
 };
 __attribute__((target("avx2"))) inline Lanes load4(const Hot* hot, int i0, int i1, int i2,
                                                    int i3) {
@@ -104,7 +104,7 @@ __attribute__((target("avx2"))) inline Lanes load4(const Hot* hot, int i0, int i
   __m256d e = _mm256_load_pd(p0 + 4), f = _mm256_load_pd(p1 + 4), g = _mm256_load_pd(p2 + 4),
           q = _mm256_load_pd(p3 + 4);
   transpose4(e, f, g, q);
-  return {a, b, c, d, e, f};
+  return {a, b, c, d, e, f, g, q};
 }
 
 }  // namespace
@@ -135,8 +135,13 @@ __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* 
                                _mm256_mul_pd(_mm256_sub_pd(b.vy, a.vy), nx));
     vt = _mm256_sub_pd(vt, _mm256_mul_pd(b.w, aj));
     vt = _mm256_sub_pd(vt, _mm256_mul_pd(a.w, ai));
-    const __m256d kn = _mm256_loadu_pd(p.kn + k), ks = _mm256_loadu_pd(p.ks + k),
-                  mu = _mm256_loadu_pd(p.mu + k), fs_old = _mm256_loadu_pd(p.fs + k);
+    // law::series: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
+    const __m256d skn = _mm256_add_pd(a.kn, b.kn), sks = _mm256_add_pd(a.ks, b.ks);
+    const __m256d kn = _mm256_and_pd(_mm256_cmp_pd(skn, zero, _CMP_GT_OQ),
+                                     _mm256_div_pd(_mm256_mul_pd(a.kn, b.kn), skn));
+    const __m256d ks = _mm256_and_pd(_mm256_cmp_pd(sks, zero, _CMP_GT_OQ),
+                                     _mm256_div_pd(_mm256_mul_pd(a.ks, b.ks), sks));
+    const __m256d mu = _mm256_loadu_pd(p.mu + k), fs_old = _mm256_loadu_pd(p.fs + k);
     const __m256d fn = _mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), _mm256_mul_pd(kn, ov));
     __m256d fs = _mm256_sub_pd(fs_old, _mm256_mul_pd(ks, _mm256_mul_pd(vt, hv)));
     const __m256d cap = _mm256_mul_pd(mu, fn);

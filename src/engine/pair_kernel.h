@@ -1,7 +1,9 @@
 // The ball-ball contact kernel: the hottest loop of the engine.
 //
 // It reads, for both balls of every candidate pair, a 64-byte "hot" record (position,
-// velocity, spin, radius: one cache line, laid out for this loop) and adds each pair's force
+// velocity, spin, radius and the ball's normal and shear stiffness: one cache line, laid out
+// for this loop; the contact stiffness, the two balls' in series, is computed here rather than
+// cached per pair, which saves 16 of the 40 bytes a pair costs per step) and adds each pair's force
 // and moments into 32-byte per-ball accumulators, pair after pair in list order.  Two
 // implementations compute the same IEEE operations in the same order, so they agree bit for
 // bit: a plain scalar one (the reference, and the one a CUDA port follows) and an AVX2 one
@@ -14,7 +16,7 @@
 namespace scarp::kernel {
 
 struct alignas(64) Hot {
-  double x, y, vx, vy, w, r, pad0, pad1;
+  double x, y, vx, vy, w, r, kn, ks;
 };
 struct alignas(32) Acc {
   double fx, fy, tq, pad;
@@ -23,9 +25,7 @@ struct alignas(32) Acc {
 struct PairList {
   const int* i;          // first ball (i < j)
   const int* j;
-  const double* kn;      // contact stiffness, N/m
-  const double* ks;
-  const double* mu;
+  const double* mu;      // contact friction (the smaller of the two balls')
   double* fs;            // shear force history, N (updated)
   double* fn;            // out: normal force of this step, N (0 when not touching)
   double* nx;            // out: the unit normal (i to j) this step used

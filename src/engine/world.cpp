@@ -83,8 +83,8 @@ void World::set_group_velocity(int group, double vx, double vy) {
 void World::set_ball_stiffness(std::size_t i, double kn, double ks) {
   kn_[i] = kn;
   ks_[i] = ks;
+  if (i < hot_.size()) hot_[i].kn = kn, hot_[i].ks = ks;  // (else refresh_hot fills them)
   dt_dirty_ = true;
-  params_dirty_ = true;
 }
 
 void World::set_ball_friction(std::size_t i, double mu) {
@@ -104,7 +104,7 @@ void World::refresh_hot() {
   hot_.resize(n);
   acc_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    hot_[i] = kernel::Hot{x_[i], y_[i], vx_[i], vy_[i], w_[i], r_[i], 0.0, 0.0};
+    hot_[i] = kernel::Hot{x_[i], y_[i], vx_[i], vy_[i], w_[i], r_[i], kn_[i], ks_[i]};
     acc_[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};
   }
   hot_dirty_ = false;
@@ -418,30 +418,21 @@ void World::ensure_lists() {
   if (params_dirty_) refresh_pair_params();
 }
 
-// Contact stiffness (the balls' in series) and friction (the smaller) of every candidate pair,
-// cached because they change only when ball properties do.
+// The friction (the smaller) of every candidate pair, cached because it changes only when the
+// balls' does.  (The contact stiffness is computed in the kernel from the hot records.)
 void World::refresh_pair_params() {
   const std::size_t n = size();
-  pkn_.resize(pj_.size()), pks_.resize(pj_.size()), pmu_.resize(pj_.size());
-  ckn_.resize(cj_.size()), cks_.resize(cj_.size()), cmu_.resize(cj_.size());
+  pmu_.resize(pj_.size());
+  cmu_.resize(cj_.size());
   const int nt = nthreads();
 #pragma omp parallel num_threads(nt)
   {
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) {
-        const int j = pj_[k];
-        pkn_[k] = law::series(kn_[i], kn_[j]);
-        pks_[k] = law::series(ks_[i], ks_[j]);
-        pmu_[k] = law::pair_friction(mu_[i], mu_[j]);
-      }
+      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k)
+        pmu_[k] = law::pair_friction(mu_[i], mu_[pj_[k]]);
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < cj_.size(); ++k) {
-      const int i = ci_[k], j = cj_[k];
-      ckn_[k] = law::series(kn_[i], kn_[j]);
-      cks_[k] = law::series(ks_[i], ks_[j]);
-      cmu_[k] = law::pair_friction(mu_[i], mu_[j]);
-    }
+    for (std::size_t k = 0; k < cj_.size(); ++k) cmu_[k] = law::pair_friction(mu_[ci_[k]], mu_[cj_[k]]);
   }
   params_dirty_ = false;
 }
@@ -541,11 +532,10 @@ void World::step(long nsteps) {
     // Only the last step of a call records the normal forces and normals (reporting reads
     // them between calls): the other steps save that memory traffic.
     const bool record = s + 1 == nsteps;
-    const kernel::PairList internal{pi_.data(),  pj_.data(),  pkn_.data(), pks_.data(),
-                                    pmu_.data(), pfs_.data(), record ? pfn_.data() : nullptr,
-                                    pnx_.data(), pny_.data()};
-    const kernel::PairList cross{ci_.data(),  cj_.data(),  ckn_.data(), cks_.data(), cmu_.data(),
-                                 cfs_.data(), cfn_.data(), cnx_.data(), cny_.data()};
+    const kernel::PairList internal{pi_.data(),  pj_.data(),  pmu_.data(), pfs_.data(),
+                                    record ? pfn_.data() : nullptr, pnx_.data(), pny_.data()};
+    const kernel::PairList cross{ci_.data(),  cj_.data(),  cmu_.data(), cfs_.data(),
+                                 cfn_.data(), cnx_.data(), cny_.data()};
     const bool avx2 = kind_ == kernel::Kind::avx2;
     constexpr std::size_t kCrossBlock = 256;
     const std::size_t ncb = (nc + kCrossBlock - 1) / kCrossBlock;

@@ -213,12 +213,12 @@ class World {
   std::vector<std::size_t> prow_;        // internal rows
   std::vector<int> pi_, pj_;
   std::vector<double> pfs_;              // shear force history
-  std::vector<double> pkn_, pks_, pmu_;  // contact stiffness (in series) and friction, cached
+  std::vector<double> pmu_;  // contact friction (the smaller), cached
   std::vector<double> pfn_, pnx_, pny_;  // normal force and normal of the last step
   std::vector<std::size_t> crow_;        // cross rows
   std::vector<int> ci_, cj_;
   std::vector<double> cfs_, cfx_, cfy_;  // history; force on j (minus on i) of the last step
-  std::vector<double> ckn_, cks_, cmu_;
+  std::vector<double> cmu_;
   std::vector<double> cfn_, cnx_, cny_;
   std::vector<double> cti_, ctj_;        // moment on i and on j
   std::vector<std::size_t> cadj_off_;    // CSR over balls of cross entries 2k+side, ascending k
