@@ -11,6 +11,8 @@
 #include <string>
 #include <unistd.h>
 
+#include "support/test_files.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -21,12 +23,7 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using scarp::test::slurp;
 
 std::string quote(const std::string& s) {  // for /bin/sh
   std::string q = "'";

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "experiment/consolidate_bed.h"
+#include "support/test_files.h"
 
 namespace fs = std::filesystem;
 
@@ -23,12 +24,7 @@ struct CliRun {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using scarp::test::slurp;
 
 CliRun run(const fs::path& dir, const std::string& args) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";

@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/test_files.h"
+
 extern char** environ;
 
 namespace {
@@ -38,12 +40,7 @@ measure_radius_m = 0.004
 checkpoint_every_s = 1e-6
 )";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using scarp::test::slurp;
 
 std::vector<std::string> args_for(const fs::path& toml, const fs::path& out) {
   return {SCARP_BINARY, "generate", toml.string(), "--out", out.string(), "--quiet"};

@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -44,6 +46,14 @@ struct TempDir {
   }
   std::string str() const { return path.string(); }
 };
+
+// The whole file as bytes; empty when it cannot be read (a log a killed run never wrote).
+inline std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
 
 // The path of the cached specimen `name`, made by `make(path)` (which writes the specimen file
 // at `path`) when it is missing or unreadable.  Test processes that run at the same time may
