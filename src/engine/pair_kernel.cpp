@@ -58,18 +58,33 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
   }
 }
 
-void store_pairs_scalar(const Hot* hot, const PairList& p, std::size_t k0, std::size_t k1,
-                        double h, double* fx, double* fy, double* ti, double* tj) {
-  for (std::size_t k = k0; k < k1; ++k) {
-    const Contact c = contact(hot[p.i[k]], hot[p.j[k]], p.mu[k], p.fs[k], h);
-    p.fs[k] = c.fs;
-    p.fn[k] = c.fn;
-    p.nx[k] = c.nx;
-    p.ny[k] = c.ny;
-    fx[k] = c.fx;
-    fy[k] = c.fy;
-    ti[k] = -c.ti;
-    tj[k] = -c.tj;
+void accumulate_cross_scalar(const CrossLane& c, const unsigned* list, std::size_t count, double h) {
+  const PairList& p = c.p;
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::size_t k = list[q];
+    const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
+    const bool own_i = i >= c.lo && i < c.hi, own_j = j >= c.lo && j < c.hi;
+    const Hot& a = own_i ? c.hot[i] : c.halo[c.halo_slot[i]];
+    const Hot& b = own_j ? c.hot[j] : c.halo[c.halo_slot[j]];
+    const Contact f = contact(a, b, p.mu[k], own_i ? p.fs[k] : c.fs_j[k], h);
+    // (x + -y is x - y bit for bit; the forms follow the gather this replaced)
+    if (own_i) {
+      p.fs[k] = f.fs;
+      p.fn[k] = f.fn;
+      p.nx[k] = f.nx;
+      p.ny[k] = f.ny;
+      Acc& ai = c.acc[i];
+      ai.fx = ai.fx - f.fx;
+      ai.fy = ai.fy - f.fy;
+      ai.tq = ai.tq + -f.ti;
+    }
+    if (own_j) {
+      c.fs_j[k] = f.fs;
+      Acc& aj = c.acc[j];
+      aj.fx = aj.fx + f.fx;
+      aj.fy = aj.fy + f.fy;
+      aj.tq = aj.tq + -f.tj;
+    }
   }
 }
 

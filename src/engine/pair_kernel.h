@@ -39,10 +39,26 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
 void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
                            std::size_t k1, double h);
 
-// Cross pairs [k0, k1): computes each contact and stores its force on j and the moments on
-// i (ti) and j (tj) instead of adding them.
-void store_pairs_scalar(const Hot* hot, const PairList& p, std::size_t k0, std::size_t k1,
-                        double h, double* fx, double* fy, double* ti, double* tj);
+// A lane's view of the cross pairs (pairs whose balls lie in different index ranges, see
+// world.h).  A lane owns the balls [lo, hi): it adds a pair's force only into the accumulators
+// of the ends it owns.  A pair whose two ends belong to two lanes is computed by both, from the
+// same inputs with the same operations, so both get the same force bit for bit; each keeps its
+// own copy of the shear history (p.fs on the i side, fs_j on the j side) and only the i side
+// records fn, nx, ny.  A lane reads a foreign ball's record from the halo (halo[halo_slot[b]],
+// the copy its owner published at the end of the last step) instead of from hot, which the
+// owner is rewriting meanwhile: so lanes need no barrier between the force and motion passes.
+struct CrossLane {
+  const Hot* hot;
+  const Hot* halo;
+  const int* halo_slot;  // per ball: its halo record (only read for foreign balls)
+  Acc* acc;
+  PairList p;
+  double* fs_j;          // the j side's copy of the shear history
+  std::size_t lo, hi;    // the balls this lane owns
+};
+
+// The cross pairs list[0..count) (ascending pair indices), in list order.
+void accumulate_cross_scalar(const CrossLane& c, const unsigned* list, std::size_t count, double h);
 
 enum class Kind { scalar, avx2 };
 Kind best_kind();            // AVX2 if the CPU has it and SCARP_KERNEL != "scalar"

@@ -16,12 +16,13 @@
 namespace scarp {
 
 
-// Small worlds run on one thread: below this many balls the fork/join costs more than the
-// work.  Results do not depend on the thread count, so this changes only the speed.
+// Small worlds run on one thread (Settings::serial_below): there the barriers cost more than
+// the work.  More threads than index ranges would have nothing to do.  Results do not depend
+// on the thread count, so this changes only the speed.
 int World::nthreads() const {
-  constexpr std::size_t kSerialBelow = 3000;
-  if (x_.size() < kSerialBelow) return 1;
-  return settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  if (x_.size() < settings_.serial_below) return 1;
+  const int want = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  return std::clamp(want, 1, static_cast<int>(kPartitions));
 }
 
 std::size_t World::add_ball(double x, double y, double r, const BallMaterial& mat, int tag,
@@ -370,7 +371,7 @@ void World::rebuild_lists() {
     xref_[i] = x_[i];
     yref_[i] = y_[i];
   }
-  build_cross_adjacency();
+  reset_cross_outputs();
   wfn_.assign(wwall_.size(), 0.0);
   wfx_.assign(wwall_.size(), 0.0);
   wfy_.assign(wwall_.size(), 0.0);
@@ -381,30 +382,54 @@ void World::rebuild_lists() {
   dt_dirty_ = true;
 }
 
-// Gather adjacency of the cross pairs: every ball's entries in ascending pair index.
-void World::build_cross_adjacency() {
-  const std::size_t n = size(), nc = cj_.size();
-  if (2 * nc > std::numeric_limits<std::uint32_t>::max())
-    throw std::runtime_error("too many cross pairs for 32-bit adjacency");
-  cadj_off_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < nc; ++k) {
-    ++cadj_off_[ci_[k] + 1];
-    ++cadj_off_[cj_[k] + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) cadj_off_[i + 1] += cadj_off_[i];
-  cadj_.resize(2 * nc);
-  std::vector<std::size_t> fill(cadj_off_.begin(), cadj_off_.end() - 1);
-  for (std::size_t k = 0; k < nc; ++k) {
-    cadj_[fill[ci_[k]]++] = static_cast<std::uint32_t>(2 * k);
-    cadj_[fill[cj_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
-  cfx_.assign(nc, 0.0);
-  cfy_.assign(nc, 0.0);
-  cti_.assign(nc, 0.0);
-  ctj_.assign(nc, 0.0);
+// The per-step outputs of the cross pairs, and the j side's copy of their shear history.
+void World::reset_cross_outputs() {
+  const std::size_t nc = cj_.size();
+  if (nc > std::numeric_limits<std::uint32_t>::max())
+    throw std::runtime_error("too many cross pairs for 32-bit lane lists");
+  cfs_j_ = cfs_;
   cfn_.assign(nc, 0.0);
   cnx_.assign(nc, 0.0);
   cny_.assign(nc, 0.0);
+  lanes_ = 0;
+}
+
+World::LaneRange World::lane_range(int lane, int lanes) const {
+  const auto L = static_cast<std::size_t>(lane), T = static_cast<std::size_t>(lanes);
+  const std::size_t p0 = L * kPartitions / T, p1 = (L + 1) * kPartitions / T;
+  return {part_[p0], part_[p1], p0, p1};
+}
+
+void World::ensure_lanes(int lanes) {
+  if (lanes_ == lanes) return;
+  const std::size_t n = size(), nc = cj_.size();
+  const auto T = static_cast<std::size_t>(lanes);
+  std::vector<std::size_t> first(T + 1);  // first ball of each lane
+  for (std::size_t L = 0; L <= T; ++L) first[L] = part_[L * kPartitions / T];
+  auto lane_of = [&](std::size_t b) {
+    return static_cast<std::size_t>(std::upper_bound(first.begin(), first.end() - 1, b) - first.begin()) - 1;
+  };
+  lane_cross_.assign(T, {});
+  lane_export_.assign(T, {});
+  std::vector<char> exported(n, 0);
+  for (std::size_t k = 0; k < nc; ++k) {
+    const auto i = static_cast<std::size_t>(ci_[k]), j = static_cast<std::size_t>(cj_[k]);
+    const std::size_t li = lane_of(i), lj = lane_of(j);
+    lane_cross_[li].push_back(static_cast<std::uint32_t>(k));
+    if (lj != li) {
+      lane_cross_[lj].push_back(static_cast<std::uint32_t>(k));
+      exported[i] = exported[j] = 1;
+    }
+  }
+  halo_slot_.assign(n, -1);
+  halo_n_ = 0;
+  for (std::size_t b = 0; b < n; ++b)
+    if (exported[b]) {
+      halo_slot_[b] = static_cast<int>(halo_n_++);
+      lane_export_[lane_of(b)].push_back(static_cast<std::uint32_t>(b));
+    }
+  halo_.resize(2 * halo_n_);
+  lanes_ = lanes;
 }
 
 void World::ensure_lists() {
@@ -458,41 +483,67 @@ void World::for_each_touching_pair(F&& f) const {
 // Automatic step (PFC): per ball, sqrt(m / k_tran) and sqrt(I / k_rot) with the summed
 // stiffness of its touching contacts (a ball with none uses its own kn, ks), the minimum over
 // balls, times the safety factor.  Touching is decided from the geometry, so the step is right
-// just after a rebuild too; min is exact, so this is thread-count independent.
-void World::refresh_dt() {
-  ensure_lists();
-  const std::size_t n = size();
-  std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  auto touching = [&](std::size_t i, std::size_t j) {
+// just after a rebuild too.  Each lane sums its balls' stiffnesses in the canonical order
+// (internal pairs, then cross pairs, ascending) and the lanes' minima are combined with min,
+// which is exact: the step does not depend on the lane or thread count.
+double World::lane_dt_min(int lane, int lanes, const Wall* walls) {
+  const LaneRange lr = lane_range(lane, lanes);
+  double* __restrict KT = kt_.data();
+  double* __restrict KR = kr_.data();
+  for (std::size_t i = lr.b0; i < lr.b1; ++i) KT[i] = KR[i] = 0.0;
+  auto touching = [&](std::size_t i, std::size_t j, bool own_i, bool own_j) {
     const double dx = x_[j] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
     if (dx * dx + dy * dy >= rs * rs) return;
     const double kn = law::series(kn_[i], kn_[j]), ks = law::series(ks_[i], ks_[j]);
-    kt[i] += kn, kt[j] += kn, kr[i] += ks, kr[j] += ks;
+    if (own_i) KT[i] += kn, KR[i] += ks;
+    if (own_j) KT[j] += kn, KR[j] += ks;
   };
-  for (std::size_t k = 0; k < pj_.size(); ++k) touching(pi_[k], pj_[k]);
-  for (std::size_t k = 0; k < cj_.size(); ++k) touching(ci_[k], cj_[k]);
+  for (std::size_t k = prow_[lr.b0]; k < prow_[lr.b1]; ++k) touching(pi_[k], pj_[k], true, true);
+  for (const std::uint32_t k : lane_cross_[lane]) {
+    const auto i = static_cast<std::size_t>(ci_[k]), j = static_cast<std::size_t>(cj_[k]);
+    touching(i, j, i >= lr.b0 && i < lr.b1, j >= lr.b0 && j < lr.b1);
+  }
   double dtmin = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = lr.b0; i < lr.b1; ++i) {
     if (inv_m_[i] == 0.0) continue;
     for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
-      const Wall& wl = walls_[wwall_[e]];
+      const Wall& wl = walls[wwall_[e]];
       double cx, cy;
       law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, x_[i], y_[i], cx, cy);
       const double dx = x_[i] - cx, dy = y_[i] - cy;
       if (dx * dx + dy * dy < r_[i] * r_[i]) {
-        kt[i] += law::series(kn_[i], wl.kn);
-        kr[i] += law::series(ks_[i], wl.ks);
+        KT[i] += law::series(kn_[i], wl.kn);
+        KR[i] += law::series(ks_[i], wl.ks);
       }
     }
-    if (kt[i] == 0.0) {
-      kt[i] = kn_[i];
-      kr[i] = ks_[i];
+    if (KT[i] == 0.0) {
+      KT[i] = kn_[i];
+      KR[i] = ks_[i];
     }
-    const double d1 = law::critical_step(m_[i], kt[i]);
-    const double d2 = law::critical_step(1.0 / inv_i_[i], kr[i] * r_[i] * r_[i]);
+    const double d1 = law::critical_step(m_[i], KT[i]);
+    const double d2 = law::critical_step(1.0 / inv_i_[i], KR[i] * r_[i] * r_[i]);
     dtmin = std::min(dtmin, std::min(d1, d2));
   }
-  dt_ = std::isfinite(dtmin) ? settings_.dt_safety * dtmin : 1e-6;
+  return dtmin;
+}
+
+namespace {
+double safe_dt(double safety, double dtmin) { return std::isfinite(dtmin) ? safety * dtmin : 1e-6; }
+}  // namespace
+
+void World::refresh_dt() {
+  ensure_lists();
+  const int lanes = nthreads();
+  ensure_lanes(lanes);
+  kt_.resize(size());
+  kr_.resize(size());
+  slots_.assign(static_cast<std::size_t>(lanes), Slot{});
+#pragma omp parallel num_threads(lanes)
+  for (int L = omp_get_thread_num(); L < lanes; L += omp_get_num_threads())
+    slots_[static_cast<std::size_t>(L)].v = lane_dt_min(L, lanes, walls_.data());
+  double dtmin = std::numeric_limits<double>::infinity();
+  for (const Slot& sl : slots_) dtmin = std::min(dtmin, sl.v);
+  dt_ = safe_dt(settings_.dt_safety, dtmin);
   dt_dirty_ = false;
   dt_age_ = 0;
 }
@@ -505,162 +556,223 @@ double World::dt() {
 
 // ---------------------------------------------------------------------------------------------
 // One PFC cycle: contact forces from x(t) and v(t - dt/2), then the law of motion.
+//
+// The work of a step is split into lanes (world.h), one per thread, each a contiguous run of
+// balls that it alone writes: its internal pairs, every cross pair that touches it (a pair
+// across two lanes is computed by both, identically), then the motion of its balls.  A lane
+// reads a neighbouring lane's balls only through the halo, the copy published at the end of the
+// previous step, so the threads meet at one barrier per step.  The threads stay in one parallel
+// region until the Verlet list must be rebuilt (every ~100 steps); the rebuild decision, the
+// time-step refresh and the wall motion are computed by every thread from the same data, so
+// all reach the same result without talking.
+
+// Forces and motion of one lane's balls for one step; returns the lane's largest squared
+// displacement since the last list build.
+double World::lane_step(int lane, int lanes, double h, double gy, bool record, int parity,
+                        const Wall* walls, const Group* groups) {
+  const LaneRange lr = lane_range(lane, lanes);
+  kernel::Hot* __restrict HOT = hot_.data();
+  kernel::Acc* __restrict ACC = acc_.data();
+  // Only the last step of a call records the internal pairs' normal forces and normals
+  // (reporting reads them between calls): the other steps save that memory traffic.
+  const kernel::PairList internal{pi_.data(),  pj_.data(),  pmu_.data(), pfs_.data(),
+                                  record ? pfn_.data() : nullptr, pnx_.data(), pny_.data()};
+  // --- internal pairs, range by range, forces added straight into both balls ---
+  // (the accumulators were zeroed by the ball loop of the previous step)
+  for (std::size_t p = lr.p0; p < lr.p1; ++p) {
+    const std::size_t b = part_[p], e = part_[p + 1];
+    if (kind_ == kernel::Kind::avx2)
+      kernel::accumulate_pairs_avx2(HOT, ACC, internal, prow_[b], prow_[e], h);
+    else
+      kernel::accumulate_pairs_scalar(HOT, ACC, internal, prow_[b], prow_[e], h);
+  }
+  // --- cross pairs touching the lane, ascending: each ball gets them after its internal ones ---
+  const std::vector<std::uint32_t>& cl = lane_cross_[static_cast<std::size_t>(lane)];
+  const kernel::CrossLane cross{HOT,
+                                halo_.data() + static_cast<std::size_t>(parity) * halo_n_,
+                                halo_slot_.data(),
+                                ACC,
+                                {ci_.data(), cj_.data(), cmu_.data(), cfs_.data(), cfn_.data(),
+                                 cnx_.data(), cny_.data()},
+                                cfs_j_.data(),
+                                lr.b0,
+                                lr.b1};
+  kernel::accumulate_cross_scalar(cross, cl.data(), cl.size(), h);
+
+  // --- ball loop: walls, gravity, damping, motion ---
+  double* __restrict VX = vx_.data();
+  double* __restrict VY = vy_.data();
+  double* __restrict W = w_.data();
+  double* __restrict FX = fx_.data();
+  double* __restrict FY = fy_.data();
+  double* __restrict TQ = tq_.data();
+  double* __restrict XW = x_.data();
+  double* __restrict YW = y_.data();
+  double* __restrict TH = th_.data();
+  const double* __restrict R = r_.data();
+  const double* __restrict XREF = xref_.data();
+  const double* __restrict YREF = yref_.data();
+  const double* __restrict M = m_.data();
+  const double* __restrict IM = inv_m_.data();
+  const double* __restrict II = inv_i_.data();
+  const double* __restrict AL = alpha_.data();
+  const std::size_t* __restrict WROW = wrow_.data();
+  double maxd2 = 0;
+  for (std::size_t i = lr.b0; i < lr.b1; ++i) {
+    double fx = ACC[i].fx, fy = ACC[i].fy, tq = ACC[i].tq;
+    ACC[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};  // ready for the next step
+    for (std::size_t e = WROW[i]; e < WROW[i + 1]; ++e) {
+      const Wall& wl = walls[wwall_[e]];
+      double cx, cy;
+      law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, XW[i], YW[i], cx, cy);
+      const double dx = XW[i] - cx, dy = YW[i] - cy;
+      const double d = std::sqrt(std::max(dx * dx + dy * dy, 1e-300)), inv = 1.0 / d;
+      const double nx = dx * inv, ny = dy * inv, ov = R[i] - d;
+      const double a = R[i] - 0.5 * ov;
+      double wvx = 0, wvy = 0;
+      if (wl.group >= 0) {
+        wvx = groups[wl.group].vx;
+        wvy = groups[wl.group].vy;
+      }
+      const double vt = (VX[i] - wvx) * -ny + (VY[i] - wvy) * nx - W[i] * a;
+      const double fn = law::normal_force(law::series(kn_[i], wl.kn), ov);
+      const double fs = law::shear_force(wfs_[e], law::series(ks_[i], wl.ks), vt * h,
+                                         law::pair_friction(mu_[i], wl.mu), fn);
+      const double bx = fn * nx - fs * ny, by = fn * ny + fs * nx;
+      wfs_[e] = fs;
+      wfn_[e] = fn;
+      wfx_[e] = bx;
+      wfy_[e] = by;
+      fx += bx;
+      fy += by;
+      tq += -a * fs;
+    }
+    fy += M[i] * gy;
+    FX[i] = fx;
+    FY[i] = fy;
+    TQ[i] = tq;
+    const double al = AL[i];
+    const double vx = VX[i] + law::locally_damped(fx, VX[i], al) * IM[i] * h;
+    const double vy = VY[i] + law::locally_damped(fy, VY[i], al) * IM[i] * h;
+    const double wv = W[i] + law::locally_damped(tq, W[i], al) * II[i] * h;
+    VX[i] = vx;
+    VY[i] = vy;
+    W[i] = wv;
+    XW[i] += vx * h;
+    YW[i] += vy * h;
+    TH[i] += wv * h;
+    HOT[i].x = XW[i];
+    HOT[i].y = YW[i];
+    HOT[i].vx = vx;
+    HOT[i].vy = vy;
+    HOT[i].w = wv;
+    const double ex = XW[i] - XREF[i], ey = YW[i] - YREF[i];
+    maxd2 = std::max(maxd2, ex * ex + ey * ey);
+  }
+  // --- publish the balls other lanes read during the next step ---
+  kernel::Hot* next = halo_.data() + static_cast<std::size_t>(parity ^ 1) * halo_n_;
+  for (const std::uint32_t b : lane_export_[static_cast<std::size_t>(lane)]) next[halo_slot_[b]] = HOT[b];
+  return maxd2;
+}
+
+// Runs up to nsteps steps at time step h on `lanes` lanes, until a list rebuild is due;
+// returns the steps done (at least 1).
+long World::advance(long nsteps, double h, int lanes) {
+  const auto T = static_cast<std::size_t>(lanes);
+  // the halo the first step reads: the current records
+  for (std::size_t L = 0; L < T; ++L)
+    for (const std::uint32_t b : lane_export_[L]) halo_[halo_slot_[b]] = hot_[b];
+  slots_.assign(3 * T, Slot{});  // max displacement (two step parities), time-step minimum
+  kt_.resize(size());
+  kr_.resize(size());
+  // Every thread moves its own copy of the walls, identically: nothing shared is written
+  // outside the lanes, so the rebuild decision needs no extra barrier.
+  std::vector<std::vector<Wall>> walls(T, walls_);
+  std::vector<std::vector<Group>> groups(T, groups_);
+  std::vector<std::vector<double>> wdisp(T, wall_disp_);
+  const double gy = -settings_.g_level * settings_.g0;
+  const double skin = settings_.skin;
+  const bool fixed = settings_.fixed_dt > 0;
+  long done = 0;
+#pragma omp parallel num_threads(lanes)
+  {
+    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+    std::vector<Wall>& wl = walls[static_cast<std::size_t>(t)];
+    std::vector<Group>& gr = groups[static_cast<std::size_t>(t)];
+    std::vector<double>& wd = wdisp[static_cast<std::size_t>(t)];
+    double step_h = h, clock = time_;
+    long age = dt_age_;
+    long s = 0;
+    auto max_slot = [&](long step) {
+      double m = 0;
+      for (std::size_t L = 0; L < T; ++L) m = std::max(m, slots_[static_cast<std::size_t>(step & 1) * T + L].v);
+      return m;
+    };
+    for (; s < nsteps; ++s) {
+      if (s > 0) {
+        // the list check of ensure_lists(), on the displacements of the step just done
+        double wmax = 0;
+        for (const double d : wd) wmax = std::max(wmax, d);
+        const double dmax = std::sqrt(max_slot(s - 1));
+        if (2.0 * dmax > skin || dmax + wmax > skin) break;
+        if (!fixed && age >= settings_.dt_refresh_steps) {
+          for (int L = t; L < lanes; L += nth)
+            slots_[2 * T + static_cast<std::size_t>(L)].v = lane_dt_min(L, lanes, wl.data());
+#pragma omp barrier
+          double dtmin = std::numeric_limits<double>::infinity();
+          for (std::size_t L = 0; L < T; ++L) dtmin = std::min(dtmin, slots_[2 * T + L].v);
+          step_h = safe_dt(settings_.dt_safety, dtmin);
+          age = 0;
+        }
+      }
+      const bool record = s + 1 == nsteps;
+      for (int L = t; L < lanes; L += nth)
+        slots_[static_cast<std::size_t>(s & 1) * T + static_cast<std::size_t>(L)].v =
+            lane_step(L, lanes, step_h, gy, record, static_cast<int>(s & 1), wl.data(), gr.data());
+      // rigid wall groups translate with their prescribed velocity
+      for (std::size_t w = 0; w < wl.size(); ++w) {
+        Wall& x = wl[w];
+        if (x.group < 0) continue;
+        const Group& g = gr[x.group];
+        const double ddx = g.vx * step_h, ddy = g.vy * step_h;
+        x.ax += ddx;
+        x.ay += ddy;
+        x.bx += ddx;
+        x.by += ddy;
+        wd[w] += std::hypot(ddx, ddy);
+      }
+      for (Group& g : gr) {
+        g.dx += g.vx * step_h;
+        g.dy += g.vy * step_h;
+      }
+      clock += step_h;
+      ++age;
+#pragma omp barrier
+    }
+    if (t == 0) {
+      walls_ = wl;
+      groups_ = gr;
+      wall_disp_ = wd;
+      max_disp2_ = max_slot(s - 1);
+      dt_ = fixed ? dt_ : step_h;
+      dt_age_ = age;
+      time_ = clock;
+      steps_ += s;
+      done = s;
+    }
+  }
+  return done;
+}
 
 void World::step(long nsteps) {
-  const int nt = nthreads();
-  for (long s = 0; s < nsteps; ++s) {
+  long done = 0;
+  while (done < nsteps) {
     ensure_lists();
     const double h = dt();
-    const std::size_t n = size();
-    const std::size_t nc = cj_.size();
-    const double gy = -settings_.g_level * settings_.g0;
-
-    if (hot_dirty_ || hot_.size() != n) refresh_hot();
-    kernel::Hot* __restrict HOT = hot_.data();
-    kernel::Acc* __restrict ACC = acc_.data();
-    double* __restrict VX = vx_.data();
-    double* __restrict VY = vy_.data();
-    double* __restrict W = w_.data();
-    double* __restrict FX = fx_.data();
-    double* __restrict FY = fy_.data();
-    double* __restrict TQ = tq_.data();
-    const double* __restrict R = r_.data();
-    const double* __restrict CFX = cfx_.data();
-    const double* __restrict CFY = cfy_.data();
-    const std::size_t* __restrict CAO = cadj_off_.data();
-    const std::uint32_t* __restrict CA = cadj_.data();
-    // Only the last step of a call records the normal forces and normals (reporting reads
-    // them between calls): the other steps save that memory traffic.
-    const bool record = s + 1 == nsteps;
-    const kernel::PairList internal{pi_.data(),  pj_.data(),  pmu_.data(), pfs_.data(),
-                                    record ? pfn_.data() : nullptr, pnx_.data(), pny_.data()};
-    const kernel::PairList cross{ci_.data(),  cj_.data(),  cmu_.data(), cfs_.data(),
-                                 cfn_.data(), cnx_.data(), cny_.data()};
-    const bool avx2 = kind_ == kernel::Kind::avx2;
-    constexpr std::size_t kCrossBlock = 256;
-    const std::size_t ncb = (nc + kCrossBlock - 1) / kCrossBlock;
-
-    double maxd2 = 0;
-#pragma omp parallel num_threads(nt)
-    {
-      // --- internal pairs: one thread per index range, forces added straight into balls ---
-#pragma omp for schedule(static) nowait
-      for (std::size_t p = 0; p < kPartitions; ++p) {
-        // (the accumulators were zeroed by the ball loop of the previous step)
-        const std::size_t b = part_[p], e = part_[p + 1];
-        if (avx2)
-          kernel::accumulate_pairs_avx2(HOT, ACC, internal, prow_[b], prow_[e], h);
-        else
-          kernel::accumulate_pairs_scalar(HOT, ACC, internal, prow_[b], prow_[e], h);
-      }
-      // --- cross pairs: each writes its own slots ---
-#pragma omp for schedule(static)
-      for (std::size_t cb = 0; cb < ncb; ++cb) {
-        const std::size_t k0 = cb * kCrossBlock, k1 = std::min(nc, k0 + kCrossBlock);
-        kernel::store_pairs_scalar(HOT, cross, k0, k1, h, cfx_.data(), cfy_.data(), cti_.data(),
-                                   ctj_.data());
-      }
-
-      // --- ball loop: cross gather in ascending pair order, walls, gravity, damping, motion ---
-      const double* __restrict CTI = cti_.data();
-      const double* __restrict CTJ = ctj_.data();
-      double* __restrict XW = x_.data();
-      double* __restrict YW = y_.data();
-      double* __restrict TH = th_.data();
-      const double* __restrict XREF = xref_.data();
-      const double* __restrict YREF = yref_.data();
-      const double* __restrict M = m_.data();
-      const double* __restrict IM = inv_m_.data();
-      const double* __restrict II = inv_i_.data();
-      const double* __restrict AL = alpha_.data();
-      const std::size_t* __restrict WROW = wrow_.data();
-#pragma omp for schedule(static) reduction(max : maxd2)
-      for (std::size_t i = 0; i < n; ++i) {
-        double fx = ACC[i].fx, fy = ACC[i].fy, tq = ACC[i].tq;
-        ACC[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};  // ready for the next step
-        for (std::size_t e = CAO[i]; e < CAO[i + 1]; ++e) {
-          const std::uint32_t a = CA[e];
-          const std::size_t k = a >> 1;
-          if (a & 1u) {
-            fx = fx + CFX[k];
-            fy = fy + CFY[k];
-            tq = tq + CTJ[k];
-          } else {
-            fx = fx - CFX[k];
-            fy = fy - CFY[k];
-            tq = tq + CTI[k];
-          }
-        }
-        for (std::size_t e = WROW[i]; e < WROW[i + 1]; ++e) {
-          const Wall& wl = walls_[wwall_[e]];
-          double cx, cy;
-          law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, XW[i], YW[i], cx, cy);
-          const double dx = XW[i] - cx, dy = YW[i] - cy;
-          const double d = std::sqrt(std::max(dx * dx + dy * dy, 1e-300)), inv = 1.0 / d;
-          const double nx = dx * inv, ny = dy * inv, ov = R[i] - d;
-          const double a = R[i] - 0.5 * ov;
-          double wvx = 0, wvy = 0;
-          if (wl.group >= 0) {
-            wvx = groups_[wl.group].vx;
-            wvy = groups_[wl.group].vy;
-          }
-          const double vt = (VX[i] - wvx) * -ny + (VY[i] - wvy) * nx - W[i] * a;
-          const double fn = law::normal_force(law::series(kn_[i], wl.kn), ov);
-          const double fs = law::shear_force(wfs_[e], law::series(ks_[i], wl.ks), vt * h,
-                                             law::pair_friction(mu_[i], wl.mu), fn);
-          const double bx = fn * nx - fs * ny, by = fn * ny + fs * nx;
-          wfs_[e] = fs;
-          wfn_[e] = fn;
-          wfx_[e] = bx;
-          wfy_[e] = by;
-          fx += bx;
-          fy += by;
-          tq += -a * fs;
-        }
-        fy += M[i] * gy;
-        FX[i] = fx;
-        FY[i] = fy;
-        TQ[i] = tq;
-        const double al = AL[i];
-        const double vx = VX[i] + law::locally_damped(fx, VX[i], al) * IM[i] * h;
-        const double vy = VY[i] + law::locally_damped(fy, VY[i], al) * IM[i] * h;
-        const double wv = W[i] + law::locally_damped(tq, W[i], al) * II[i] * h;
-        VX[i] = vx;
-        VY[i] = vy;
-        W[i] = wv;
-        XW[i] += vx * h;
-        YW[i] += vy * h;
-        TH[i] += wv * h;
-        HOT[i].x = XW[i];
-        HOT[i].y = YW[i];
-        HOT[i].vx = vx;
-        HOT[i].vy = vy;
-        HOT[i].w = wv;
-        const double ex = XW[i] - XREF[i], ey = YW[i] - YREF[i];
-        maxd2 = std::max(maxd2, ex * ex + ey * ey);
-      }
-    }
-    max_disp2_ = maxd2;
-
-    // rigid wall groups translate with their prescribed velocity
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      Wall& wl = walls_[w];
-      if (wl.group < 0) continue;
-      const Group& g = groups_[wl.group];
-      const double ddx = g.vx * h, ddy = g.vy * h;
-      wl.ax += ddx;
-      wl.ay += ddy;
-      wl.bx += ddx;
-      wl.by += ddy;
-      wall_disp_[w] += std::hypot(ddx, ddy);
-    }
-    for (Group& g : groups_) {
-      g.dx += g.vx * h;
-      g.dy += g.vy * h;
-    }
-    time_ += h;
-    ++steps_;
-    ++dt_age_;
+    if (hot_dirty_ || hot_.size() != size()) refresh_hot();
+    const int lanes = nthreads();
+    ensure_lanes(lanes);
+    done += advance(nsteps - done, h, lanes);
   }
 }
 
@@ -943,7 +1055,7 @@ void World::load_state(std::istream& in) {
   w.pi_.resize(w.pj_.size());
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = w.prow_[i]; k < w.prow_[i + 1]; ++k) w.pi_[k] = static_cast<int>(i);
-  w.build_cross_adjacency();
+  w.reset_cross_outputs();
   w.cfn_ = std::move(cfn), w.cnx_ = std::move(cnx), w.cny_ = std::move(cny);
   w.hot_dirty_ = true;
   w.dt_dirty_ = flags & 1;

@@ -79,7 +79,8 @@ class World {
     double fixed_dt = 0.0;       // > 0: use this time step instead of the automatic one
     int dt_refresh_steps = 20;   // automatic step refreshed at this interval (and on changes)
     double skin = 0.3e-3;        // Verlet-list skin, m
-    int threads = 0;             // OpenMP threads; 0 = the OpenMP default
+    int threads = 0;             // OpenMP threads; 0 = the OpenMP default (at most kPartitions)
+    std::size_t serial_below = 3000;  // fewer balls than this run on one thread
   };
 
   World() = default;
@@ -162,10 +163,21 @@ class World {
  private:
   void ensure_lists();
   void rebuild_lists();
-  void build_cross_adjacency();
+  void reset_cross_outputs();
   void refresh_pair_params();
   void refresh_dt();
   int nthreads() const;
+  struct Group { double vx = 0, vy = 0, dx = 0, dy = 0; };
+  // The lanes: lane L of `lanes` owns index ranges [L K / lanes, (L+1) K / lanes), K =
+  // kPartitions, and so one contiguous run of balls; it computes their internal pairs, every
+  // cross pair that touches them, and their motion (see step()).
+  struct LaneRange { std::size_t b0, b1, p0, p1; };
+  LaneRange lane_range(int lane, int lanes) const;
+  void ensure_lanes(int lanes);
+  double lane_dt_min(int lane, int lanes, const Wall* walls);
+  double lane_step(int lane, int lanes, double h, double gy, bool record, int parity,
+                   const Wall* walls, const Group* groups);
+  long advance(long nsteps, double h, int lanes);
   template <class F>
   void for_each_touching_pair(F&& f) const;
 
@@ -217,12 +229,25 @@ class World {
   std::vector<double> pfn_, pnx_, pny_;  // normal force and normal of the last step
   std::vector<std::size_t> crow_;        // cross rows
   std::vector<int> ci_, cj_;
-  std::vector<double> cfs_, cfx_, cfy_;  // history; force on j (minus on i) of the last step
+  std::vector<double> cfs_;              // shear history (the i side's copy)
+  std::vector<double> cfs_j_;            // the j side's copy (equal to cfs_ between steps)
   std::vector<double> cmu_;
   std::vector<double> cfn_, cnx_, cny_;
-  std::vector<double> cti_, ctj_;        // moment on i and on j
-  std::vector<std::size_t> cadj_off_;    // CSR over balls of cross entries 2k+side, ascending k
-  std::vector<std::uint32_t> cadj_;
+
+  // Lanes (built for a lane count, stale after a rebuild).  lane_cross_[L]: the cross pairs
+  // with a ball in lane L, ascending.  A ball of a pair across two lanes is "exported": its
+  // owner copies its hot record to halo_[parity * halo_n_ + halo_slot_[b]] at the end of each
+  // step, and the other lane reads that copy during the next one (parity alternates with the
+  // steps, so the copy being read is never the one being written).
+  int lanes_ = 0;
+  std::vector<std::vector<std::uint32_t>> lane_cross_;
+  std::vector<std::vector<std::uint32_t>> lane_export_;
+  std::vector<int> halo_slot_;
+  std::vector<kernel::Hot> halo_;
+  std::size_t halo_n_ = 0;
+  struct alignas(64) Slot { double v = 0; };  // one per lane and cache line (no false sharing)
+  std::vector<Slot> slots_;
+  std::vector<double> kt_, kr_;          // refresh_dt's per-ball stiffness sums
 
   // candidate ball-wall pairs, CSR by ball
   std::vector<std::size_t> wrow_;
@@ -230,7 +255,6 @@ class World {
   std::vector<double> wfs_, wfn_, wfx_, wfy_;
 
   std::vector<Wall> walls_;
-  struct Group { double vx = 0, vy = 0, dx = 0, dy = 0; };
   std::vector<Group> groups_;
 };
 
