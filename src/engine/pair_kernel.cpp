@@ -58,32 +58,34 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
   }
 }
 
-void accumulate_cross_scalar(const CrossLane& c, const unsigned* list, std::size_t count, double h) {
-  const PairList& p = c.p;
+void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* list,
+                             std::size_t k0, std::size_t count, double* fs_j, double h) {
   for (std::size_t q = 0; q < count; ++q) {
-    const std::size_t k = list[q];
+    const std::size_t k = list ? list[q] : k0 + q;
     const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
-    const bool own_i = i >= c.lo && i < c.hi, own_j = j >= c.lo && j < c.hi;
-    const Hot& a = own_i ? c.hot[i] : c.halo[c.halo_slot[i]];
-    const Hot& b = own_j ? c.hot[j] : c.halo[c.halo_slot[j]];
-    const Contact f = contact(a, b, p.mu[k], own_i ? p.fs[k] : c.fs_j[k], h);
-    // (x + -y is x - y bit for bit; the forms follow the gather this replaced)
+    const bool own_i = i >= o.lo && i < o.hi, own_j = j >= o.lo && j < o.hi;
+    const Hot& a = own_i ? o.hot[i] : o.halo[o.halo_slot[i]];
+    const Hot& b = own_j ? o.hot[j] : o.halo[o.halo_slot[j]];
+    const Contact c = contact(a, b, p.mu[k], own_i ? p.fs[k] : fs_j[q], h);
     if (own_i) {
-      p.fs[k] = f.fs;
-      p.fn[k] = f.fn;
-      p.nx[k] = f.nx;
-      p.ny[k] = f.ny;
-      Acc& ai = c.acc[i];
-      ai.fx = ai.fx - f.fx;
-      ai.fy = ai.fy - f.fy;
-      ai.tq = ai.tq + -f.ti;
+      p.fs[k] = c.fs;
+      if (p.fn) {
+        p.fn[k] = c.fn;
+        p.nx[k] = c.nx;
+        p.ny[k] = c.ny;
+      }
+      Acc& ai = o.acc[i];
+      ai.fx = ai.fx - c.fx;
+      ai.fy = ai.fy - c.fy;
+      ai.tq = ai.tq - c.ti;  // (x - y is x + -y bit for bit: the forms agree with the gather)
+    } else {
+      fs_j[q] = c.fs;
     }
     if (own_j) {
-      c.fs_j[k] = f.fs;
-      Acc& aj = c.acc[j];
-      aj.fx = aj.fx + f.fx;
-      aj.fy = aj.fy + f.fy;
-      aj.tq = aj.tq + -f.tj;
+      Acc& aj = o.acc[j];
+      aj.fx = aj.fx + c.fx;
+      aj.fy = aj.fy + c.fy;
+      aj.tq = aj.tq + -c.tj;
     }
   }
 }

@@ -39,26 +39,27 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
 void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
                            std::size_t k1, double h);
 
-// A lane's view of the cross pairs (pairs whose balls lie in different index ranges, see
-// world.h).  A lane owns the balls [lo, hi): it adds a pair's force only into the accumulators
-// of the ends it owns.  A pair whose two ends belong to two lanes is computed by both, from the
-// same inputs with the same operations, so both get the same force bit for bit; each keeps its
-// own copy of the shear history (p.fs on the i side, fs_j on the j side) and only the i side
-// records fn, nx, ny.  A lane reads a foreign ball's record from the halo (halo[halo_slot[b]],
-// the copy its owner published at the end of the last step) instead of from hot, which the
-// owner is rewriting meanwhile: so lanes need no barrier between the force and motion passes.
-struct CrossLane {
+// A lane's view (see world.h): the lane owns the balls [lo, hi) and adds a pair's force only
+// into the accumulators of the ends it owns.  A pair whose two ends belong to two lanes is
+// computed by both, from the same inputs with the same operations, so both get the same force
+// bit for bit.  The i side reads and writes the pair's shear history in p.fs and records fn,
+// nx, ny; the j side keeps its own copy in fs_j.  A lane reads a foreign ball's record from the
+// halo (halo[halo_slot[b]], the copy its owner published at the end of the last step) instead
+// of from hot, which the owner is rewriting meanwhile: so lanes need no barrier between the
+// force and motion passes.
+struct Owned {
   const Hot* hot;
   const Hot* halo;
-  const int* halo_slot;  // per ball: its halo record (only read for foreign balls)
+  const int* halo_slot;  // per ball: its halo record (read for foreign balls only)
   Acc* acc;
-  PairList p;
-  double* fs_j;          // the j side's copy of the shear history
   std::size_t lo, hi;    // the balls this lane owns
 };
 
-// The cross pairs list[0..count) (ascending pair indices), in list order.
-void accumulate_cross_scalar(const CrossLane& c, const unsigned* list, std::size_t count, double h);
+// Pairs of p in order: list[q] for q < count, or k0 + q when list is null (then every i must
+// be owned).  fs_j[q] is the j side's history copy of the q-th pair, used where i is foreign.
+// p.fn may be null (nothing recorded).
+void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* list,
+                             std::size_t k0, std::size_t count, double* fs_j, double h);
 
 enum class Kind { scalar, avx2 };
 Kind best_kind();            // AVX2 if the CPU has it and SCARP_KERNEL != "scalar"

@@ -17,12 +17,12 @@ namespace scarp {
 
 
 // Small worlds run on one thread (Settings::serial_below): there the barriers cost more than
-// the work.  More threads than index ranges would have nothing to do.  Results do not depend
-// on the thread count, so this changes only the speed.
+// the work.  Results do not depend on the thread count, so this changes only the speed.
 int World::nthreads() const {
   if (x_.size() < settings_.serial_below) return 1;
+  constexpr int kMaxThreads = 256;
   const int want = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
-  return std::clamp(want, 1, static_cast<int>(kPartitions));
+  return std::clamp(want, 1, kMaxThreads);
 }
 
 std::size_t World::add_ball(double x, double y, double r, const BallMaterial& mat, int tag,
@@ -199,45 +199,34 @@ void World::remove_balls(const std::vector<char>& remove) {
 // internal and cross pairs (see world.h).  Lists are rebuilt only when some ball has moved more
 // than skin/2 (or a ball plus a wall more than skin) since the last build.  Shear history moves
 // from the old rows to the new ones by a search of the (short) old rows of the same ball.
-namespace {
-
-template <class T>
-std::vector<T> take(std::vector<T>& v) {
-  std::vector<T> out;
-  out.swap(v);
-  return out;
-}
-
-}  // namespace
-
 void World::rebuild_lists() {
   const std::size_t n = size();
   const double skin = settings_.skin;
   ++rebuilds_;
+  ListScratch& S = ls_;
 
-  // old lists, kept for the history transfer (rows of balls appended since are empty)
-  auto grow = [n](std::vector<std::size_t>& row) { row.resize(n + 1, row.empty() ? 0 : row.back()); };
-  std::vector<int> opj = take(pj_), ocj = take(cj_), oww = take(wwall_);
-  std::vector<double> ofs = take(pfs_), ocfs = take(cfs_), owfs = take(wfs_);
-  std::vector<std::size_t> oprow = take(prow_), ocrow = take(crow_), owrow = take(wrow_);
-  grow(oprow), grow(ocrow), grow(owrow);
+  // the old lists, kept for the history transfer (rows of balls appended since are empty)
+  std::swap(S.pj, pj_), std::swap(S.cj, cj_), std::swap(S.ww, wwall_);
+  std::swap(S.pfs, pfs_), std::swap(S.cfs, cfs_), std::swap(S.wfs, wfs_);
+  std::swap(S.prow, prow_), std::swap(S.crow, crow_), std::swap(S.wrow, wrow_);
+  for (std::vector<std::size_t>* row : {&S.prow, &S.crow, &S.wrow})
+    row->resize(n + 1, row->empty() ? 0 : row->back());
 
   part_.resize(kPartitions + 1);
   for (std::size_t p = 0; p <= kPartitions; ++p) part_[p] = p * n / kPartitions;
-  auto part_of = [&](std::size_t i) {
+  auto range_end = [&](std::size_t i) {  // the end of ball i's index range
     std::size_t p = i * kPartitions / (n > 0 ? n : 1);
     while (p > 0 && part_[p] > i) --p;
     while (part_[p + 1] <= i) ++p;
-    return p;
+    return part_[p + 1];
   };
 
-  std::vector<std::size_t> row(n + 1, 0), wrow(n + 1, 0);
-  std::vector<int> cand;
-  std::vector<int> cand_w;
-  const int nt = nthreads();
-
+  // the cell grid: balls binned by a counting sort, stable in ball index
+  double xmin = 0, ymin = 0, h = 1;
+  std::size_t gx = 1, gy = 1;
   if (n > 0) {
-    double xmin = x_[0], xmax = x_[0], ymin = y_[0], ymax = y_[0], rmax = 0;
+    double xmax = x_[0], ymax = y_[0], rmax = 0;
+    xmin = x_[0], ymin = y_[0];
     for (std::size_t i = 0; i < n; ++i) {
       xmin = std::min(xmin, x_[i]);
       xmax = std::max(xmax, x_[i]);
@@ -245,136 +234,140 @@ void World::rebuild_lists() {
       ymax = std::max(ymax, y_[i]);
       rmax = std::max(rmax, r_[i]);
     }
-    double h = 2.0 * rmax + skin;
+    h = 2.0 * rmax + skin;
     // Guard the grid size against scattered balls (the run guards report them; the grid must
     // not exhaust memory first).
     const double maxcells = 4.0 * static_cast<double>(n) + 1024.0;
     while (((xmax - xmin) / h + 1.0) * ((ymax - ymin) / h + 1.0) > maxcells) h *= 2.0;
-    const auto gx = static_cast<std::size_t>((xmax - xmin) / h) + 1;
-    const auto gy = static_cast<std::size_t>((ymax - ymin) / h) + 1;
-    std::vector<std::size_t> cell(n);
-    std::vector<std::size_t> cstart(gx * gy + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto cx = std::min(gx - 1, static_cast<std::size_t>((x_[i] - xmin) / h));
-      const auto cy = std::min(gy - 1, static_cast<std::size_t>((y_[i] - ymin) / h));
-      cell[i] = cy * gx + cx;
-      ++cstart[cell[i] + 1];
-    }
-    for (std::size_t c = 0; c < gx * gy; ++c) cstart[c + 1] += cstart[c];
-    std::vector<int> items(n);
-    {
-      std::vector<std::size_t> fill(cstart.begin(), cstart.end() - 1);
-      for (std::size_t i = 0; i < n; ++i) items[fill[cell[i]]++] = static_cast<int>(i);
-    }
-    auto visit = [&](std::size_t i, auto&& emit) {
-      const std::size_t c = cell[i];
-      const std::size_t cx = c % gx, cy = c / gx;
-      const double xi = x_[i], yi = y_[i], ri = r_[i];
-      for (std::size_t yy = (cy > 0 ? cy - 1 : 0); yy <= std::min(gy - 1, cy + 1); ++yy)
-        for (std::size_t xx = (cx > 0 ? cx - 1 : 0); xx <= std::min(gx - 1, cx + 1); ++xx) {
-          const std::size_t cc = yy * gx + xx;
-          for (std::size_t e = cstart[cc]; e < cstart[cc + 1]; ++e) {
-            const auto j = static_cast<std::size_t>(items[e]);
-            if (j <= i) continue;
-            const double dx = x_[j] - xi, dy = y_[j] - yi, cut = ri + r_[j] + skin;
-            if (dx * dx + dy * dy < cut * cut) emit(j);
-          }
-        }
-    };
-    auto near_wall = [&](std::size_t i, std::size_t w) {
-      const Wall& wl = walls_[w];
-      double cx, cy;
-      law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, x_[i], y_[i], cx, cy);
-      const double dx = x_[i] - cx, dy = y_[i] - cy, cut = r_[i] + skin;
-      return dx * dx + dy * dy < cut * cut;
-    };
-    // Pass 1 counts, pass 2 fills: each row is written by one thread only.
-#pragma omp parallel for schedule(static) num_threads(nt)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t cnt = 0;
-      visit(i, [&](std::size_t) { ++cnt; });
-      row[i + 1] = cnt;
-      std::size_t wc = 0;
-      for (std::size_t w = 0; w < walls_.size(); ++w) wc += near_wall(i, w) ? 1 : 0;
-      wrow[i + 1] = wc;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      row[i + 1] += row[i];
-      wrow[i + 1] += wrow[i];
-    }
-    cand.resize(row[n]);
-    cand_w.resize(wrow[n]);
-#pragma omp parallel for schedule(static) num_threads(nt)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t p = row[i];
-      visit(i, [&](std::size_t j) { cand[p++] = static_cast<int>(j); });
-      std::sort(cand.begin() + static_cast<std::ptrdiff_t>(row[i]),
-                cand.begin() + static_cast<std::ptrdiff_t>(row[i + 1]));
-      std::size_t q = wrow[i];
-      for (std::size_t w = 0; w < walls_.size(); ++w)
-        if (near_wall(i, w)) cand_w[q++] = static_cast<int>(w);
-    }
+    gx = static_cast<std::size_t>((xmax - xmin) / h) + 1;
+    gy = static_cast<std::size_t>((ymax - ymin) / h) + 1;
   }
-
-  // split rows into internal and cross pairs
-  prow_.assign(n + 1, 0);
-  crow_.assign(n + 1, 0);
+  S.cell.resize(n);
+  S.cstart.assign(gx * gy + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t end = part_[part_of(i) + 1];
-    std::size_t internal = 0;
-    for (std::size_t e = row[i]; e < row[i + 1]; ++e) internal += static_cast<std::size_t>(cand[e]) < end;
-    prow_[i + 1] = prow_[i] + internal;
-    crow_[i + 1] = crow_[i] + (row[i + 1] - row[i] - internal);
+    const auto cx = std::min(gx - 1, static_cast<std::size_t>((x_[i] - xmin) / h));
+    const auto cy = std::min(gy - 1, static_cast<std::size_t>((y_[i] - ymin) / h));
+    S.cell[i] = cy * gx + cx;
+    ++S.cstart[S.cell[i] + 1];
   }
-  pi_.resize(prow_[n]);
-  pj_.resize(prow_[n]);
-  pfs_.assign(prow_[n], 0.0);
-  pfn_.assign(prow_[n], 0.0);
-  pnx_.assign(prow_[n], 0.0);
-  pny_.assign(prow_[n], 0.0);
-  cj_.resize(crow_[n]);
-  ci_.resize(crow_[n]);
-  cfs_.assign(crow_[n], 0.0);
-  wrow_ = std::move(wrow);
-  wwall_ = std::move(cand_w);
-  wfs_.assign(wwall_.size(), 0.0);
+  for (std::size_t c = 0; c < gx * gy; ++c) S.cstart[c + 1] += S.cstart[c];
+  S.items.resize(n);
+  {
+    std::vector<std::size_t> fill(S.cstart.begin(), S.cstart.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) S.items[fill[S.cell[i]]++] = static_cast<int>(i);
+  }
+  S.sx.resize(n), S.sy.resize(n), S.sr.resize(n);
+  S.nint.resize(n), S.ncross.resize(n), S.nwall.resize(n);
+  const int nt = nthreads();
+  S.rows.resize(static_cast<std::size_t>(nt));
+  S.walls.resize(static_cast<std::size_t>(nt));
+  prow_.resize(n + 1), crow_.resize(n + 1), wrow_.resize(n + 1);
 
+  auto near_wall = [&](std::size_t i, std::size_t w) {
+    const Wall& wl = walls_[w];
+    // far from the segment's bounding box: far from the segment (most balls, most walls)
+    const double bx = std::max({0.0, std::min(wl.ax, wl.bx) - x_[i], x_[i] - std::max(wl.ax, wl.bx)});
+    const double by = std::max({0.0, std::min(wl.ay, wl.by) - y_[i], y_[i] - std::max(wl.ay, wl.by)});
+    const double reach = r_[i] + skin;
+    if (bx * bx + by * by >= reach * reach) return false;
+    double cx, cy;
+    law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, x_[i], y_[i], cx, cy);
+    const double dx = x_[i] - cx, dy = y_[i] - cy, cut = r_[i] + skin;
+    return dx * dx + dy * dy < cut * cut;
+  };
+  // the history of pair (i, j) in the old rows of i (short: a search is cheap)
   auto old_history = [&](std::size_t i, int j) {
-    for (std::size_t e = oprow[i]; e < oprow[i + 1]; ++e)
-      if (opj[e] == j) return ofs[e];
-    for (std::size_t e = ocrow[i]; e < ocrow[i + 1]; ++e)
-      if (ocj[e] == j) return ocfs[e];
+    for (std::size_t e = S.prow[i]; e < S.prow[i + 1]; ++e)
+      if (S.pj[e] == j) return S.pfs[e];
+    for (std::size_t e = S.crow[i]; e < S.crow[i + 1]; ++e)
+      if (S.cj[e] == j) return S.cfs[e];
     return 0.0;
   };
-#pragma omp parallel for schedule(static) num_threads(nt)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t end = part_[part_of(i) + 1];
-    std::size_t p = prow_[i], c = crow_[i];
-    for (std::size_t e = row[i]; e < row[i + 1]; ++e) {
-      const int j = cand[e];
-      if (static_cast<std::size_t>(j) < end) {
+
+#pragma omp parallel num_threads(nt)
+  {
+    // the balls in cell order, so that a row of three cells is one contiguous run
+#pragma omp for schedule(static)
+    for (std::size_t e = 0; e < n; ++e) {
+      const auto i = static_cast<std::size_t>(S.items[e]);
+      S.sx[e] = x_[i], S.sy[e] = y_[i], S.sr[e] = r_[i];
+    }
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto T = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t lo = t * n / T, hi = (t + 1) * n / T;
+    std::vector<int>& buf = S.rows[t];
+    std::vector<int>& wbuf = S.walls[t];
+    buf.clear();
+    wbuf.clear();
+    // Pass 1: each ball's candidates j > i within r_i + r_j + skin, sorted by j, split at the
+    // end of its index range into internal and cross pairs; and its walls.
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t start = buf.size();
+      const std::size_t c = S.cell[i], cx = c % gx, cy = c / gx;
+      const double xi = x_[i], yi = y_[i], ri = r_[i];
+      const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(gx - 1, cx + 1);
+      for (std::size_t yy = (cy > 0 ? cy - 1 : 0); yy <= std::min(gy - 1, cy + 1); ++yy)
+        for (std::size_t e = S.cstart[yy * gx + x0]; e < S.cstart[yy * gx + x1 + 1]; ++e) {
+          const int j = S.items[e];
+          if (static_cast<std::size_t>(j) <= i) continue;
+          const double dx = S.sx[e] - xi, dy = S.sy[e] - yi, cut = ri + S.sr[e] + skin;
+          if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
+        }
+      for (std::size_t a = start + 1; a < buf.size(); ++a)  // insertion sort: rows are short
+        for (std::size_t b = a; b > start && buf[b - 1] > buf[b]; --b) std::swap(buf[b - 1], buf[b]);
+      const auto end = static_cast<int>(range_end(i));
+      const auto split = std::lower_bound(buf.begin() + static_cast<std::ptrdiff_t>(start), buf.end(), end);
+      S.nint[i] = static_cast<std::uint32_t>(split - (buf.begin() + static_cast<std::ptrdiff_t>(start)));
+      S.ncross[i] = static_cast<std::uint32_t>(buf.end() - split);
+      const std::size_t wstart = wbuf.size();
+      for (std::size_t w = 0; w < walls_.size(); ++w)
+        if (near_wall(i, w)) wbuf.push_back(static_cast<int>(w));
+      S.nwall[i] = static_cast<std::uint32_t>(wbuf.size() - wstart);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      prow_[0] = crow_[0] = wrow_[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        prow_[i + 1] = prow_[i] + S.nint[i];
+        crow_[i + 1] = crow_[i] + S.ncross[i];
+        wrow_[i + 1] = wrow_[i] + S.nwall[i];
+      }
+      const std::size_t np = prow_[n], nc = crow_[n], nw = wrow_[n];
+      pi_.resize(np), pj_.resize(np), pfs_.resize(np), pfn_.resize(np), pnx_.resize(np), pny_.resize(np);
+      ci_.resize(nc), cj_.resize(nc), cfs_.resize(nc);
+      wwall_.resize(nw), wfs_.resize(nw), wfn_.resize(nw), wfx_.resize(nw), wfy_.resize(nw);
+    }
+    // Pass 2: each thread writes its own rows, with the shear history of surviving pairs.
+    std::size_t q = 0, qw = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      for (std::size_t p = prow_[i]; p < prow_[i + 1]; ++p) {
+        const int j = buf[q++];
         pi_[p] = static_cast<int>(i);
         pj_[p] = j;
-        pfs_[p++] = old_history(i, j);
-      } else {
-        cj_[c] = j;
-        ci_[c] = static_cast<int>(i);
-        cfs_[c++] = old_history(i, j);
+        pfs_[p] = old_history(i, j);
+        pfn_[p] = pnx_[p] = pny_[p] = 0.0;
       }
+      for (std::size_t p = crow_[i]; p < crow_[i + 1]; ++p) {
+        const int j = buf[q++];
+        ci_[p] = static_cast<int>(i);
+        cj_[p] = j;
+        cfs_[p] = old_history(i, j);
+      }
+      for (std::size_t k = wrow_[i]; k < wrow_[i + 1]; ++k) {
+        wwall_[k] = wbuf[qw++];
+        wfs_[k] = wfn_[k] = wfx_[k] = wfy_[k] = 0.0;
+        for (std::size_t e = S.wrow[i]; e < S.wrow[i + 1]; ++e)
+          if (S.ww[e] == wwall_[k]) {
+            wfs_[k] = S.wfs[e];
+            break;
+          }
+      }
+      xref_[i] = x_[i];
+      yref_[i] = y_[i];
     }
-    for (std::size_t k = wrow_[i]; k < wrow_[i + 1]; ++k)
-      for (std::size_t e = owrow[i]; e < owrow[i + 1]; ++e)
-        if (oww[e] == wwall_[k]) {
-          wfs_[k] = owfs[e];
-          break;
-        }
-    xref_[i] = x_[i];
-    yref_[i] = y_[i];
   }
   reset_cross_outputs();
-  wfn_.assign(wwall_.size(), 0.0);
-  wfx_.assign(wwall_.size(), 0.0);
-  wfy_.assign(wwall_.size(), 0.0);
   max_disp2_ = 0;
   std::fill(wall_disp_.begin(), wall_disp_.end(), 0.0);
   lists_dirty_ = false;
@@ -382,42 +375,106 @@ void World::rebuild_lists() {
   dt_dirty_ = true;
 }
 
-// The per-step outputs of the cross pairs, and the j side's copy of their shear history.
+// The per-step outputs of the cross pairs; the lanes must be rebuilt.
 void World::reset_cross_outputs() {
   const std::size_t nc = cj_.size();
-  if (nc > std::numeric_limits<std::uint32_t>::max())
-    throw std::runtime_error("too many cross pairs for 32-bit lane lists");
-  cfs_j_ = cfs_;
+  if (nc > std::numeric_limits<std::uint32_t>::max() || pj_.size() > std::numeric_limits<std::uint32_t>::max())
+    throw std::runtime_error("too many pairs for 32-bit lane lists");
   cfn_.assign(nc, 0.0);
   cnx_.assign(nc, 0.0);
   cny_.assign(nc, 0.0);
-  lanes_ = 0;
+  lanes_stale_ = true;
 }
 
-World::LaneRange World::lane_range(int lane, int lanes) const {
-  const auto L = static_cast<std::size_t>(lane), T = static_cast<std::size_t>(lanes);
-  const std::size_t p0 = L * kPartitions / T, p1 = (L + 1) * kPartitions / T;
-  return {part_[p0], part_[p1], p0, p1};
+void World::set_lane_shares(std::vector<double> shares) {
+  for (const double v : shares)
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("lane shares must be > 0");
+  lane_shares_ = std::move(shares);
+  lanes_stale_ = true;
 }
 
+std::vector<std::size_t> World::lane_sizes() const {
+  std::vector<std::size_t> out;
+  for (const Lane& ln : lanes_) out.push_back(ln.b1 - ln.b0);
+  return out;
+}
+
+// Splits the balls into `lanes` contiguous runs whose estimated costs follow the lanes' shares
+// (the measured speeds of the threads that ran them, or set_lane_shares), and builds each
+// lane's lists, history copies and exports.
 void World::ensure_lanes(int lanes) {
-  if (lanes_ == lanes) return;
-  const std::size_t n = size(), nc = cj_.size();
+  if (!lane_shares_.empty()) lanes = std::min(lanes, static_cast<int>(lane_shares_.size()));
   const auto T = static_cast<std::size_t>(lanes);
-  std::vector<std::size_t> first(T + 1);  // first ball of each lane
-  for (std::size_t L = 0; L <= T; ++L) first[L] = part_[L * kPartitions / T];
+  if (!lanes_stale_ && lanes_.size() == T) return;
+  constexpr double kBallWeight = 4.0;  // a ball's motion costs about four pair forces
+  const std::size_t n = size();
+  // measured speed of the last lanes (weight per second), smoothed
+  if (lanes_.size() == T && lane_speed_.size() == T) {
+    for (std::size_t L = 0; L < T; ++L)
+      if (lanes_[L].seconds > 0.0 && lanes_[L].steps >= 50) {
+        const double v = lanes_[L].weight * static_cast<double>(lanes_[L].steps) / lanes_[L].seconds;
+        lane_speed_[L] = lane_speed_[L] > 0.0 ? 0.5 * (lane_speed_[L] + v) : v;
+      }
+  } else {
+    lane_speed_.assign(T, 0.0);
+  }
+  std::vector<double> share(T, 1.0);
+  if (!lane_shares_.empty()) {
+    for (std::size_t L = 0; L < T; ++L) share[L] = lane_shares_[L];
+  } else if (std::all_of(lane_speed_.begin(), lane_speed_.end(), [](double v) { return v > 0.0; })) {
+    share = lane_speed_;
+  }
+  double share_sum = 0;
+  for (const double v : share) share_sum += v;
+  // cut the balls where the running cost reaches each lane's part
+  double total = 0;
+  for (std::size_t b = 0; b < n; ++b)
+    total += static_cast<double>(prow_[b + 1] - prow_[b] + crow_[b + 1] - crow_[b]) + kBallWeight;
+  lanes_.assign(T, Lane{});
+  {
+    std::size_t b = 0;
+    double run = 0, target = 0;
+    for (std::size_t L = 0; L < T; ++L) {
+      lanes_[L].b0 = b;
+      target += total * share[L] / share_sum;
+      if (L + 1 == T) b = n;
+      while (b < n && run < target) {
+        run += static_cast<double>(prow_[b + 1] - prow_[b] + crow_[b + 1] - crow_[b]) + kBallWeight;
+        ++b;
+      }
+      lanes_[L].b1 = b;
+    }
+  }
+  std::vector<std::size_t> first(T);
+  for (std::size_t L = 0; L < T; ++L) first[L] = lanes_[L].b0;
   auto lane_of = [&](std::size_t b) {
-    return static_cast<std::size_t>(std::upper_bound(first.begin(), first.end() - 1, b) - first.begin()) - 1;
+    return static_cast<std::size_t>(std::upper_bound(first.begin(), first.end(), b) - first.begin()) - 1;
   };
-  lane_cross_.assign(T, {});
-  lane_export_.assign(T, {});
   std::vector<char> exported(n, 0);
-  for (std::size_t k = 0; k < nc; ++k) {
+  for (std::size_t L = 0; L < T; ++L) {
+    Lane& ln = lanes_[L];
+    ln.simd_end = ln.b1;
+    for (std::size_t i = ln.b0; i < ln.b1; ++i) {
+      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(pj_[k]);
+        if (j < ln.b1) continue;
+        ln.simd_end = std::min(ln.simd_end, i);
+        Lane& other = lanes_[lane_of(j)];
+        other.in.push_back(static_cast<std::uint32_t>(k));
+        other.in_fs.push_back(pfs_[k]);
+        exported[i] = exported[j] = 1;
+      }
+      ln.weight += static_cast<double>(prow_[i + 1] - prow_[i] + crow_[i + 1] - crow_[i]) + kBallWeight;
+    }
+  }
+  for (std::size_t k = 0; k < cj_.size(); ++k) {
     const auto i = static_cast<std::size_t>(ci_[k]), j = static_cast<std::size_t>(cj_[k]);
     const std::size_t li = lane_of(i), lj = lane_of(j);
-    lane_cross_[li].push_back(static_cast<std::uint32_t>(k));
+    lanes_[li].cross.push_back(static_cast<std::uint32_t>(k));
+    lanes_[li].cross_fs.push_back(cfs_[k]);
     if (lj != li) {
-      lane_cross_[lj].push_back(static_cast<std::uint32_t>(k));
+      lanes_[lj].cross.push_back(static_cast<std::uint32_t>(k));
+      lanes_[lj].cross_fs.push_back(cfs_[k]);
       exported[i] = exported[j] = 1;
     }
   }
@@ -426,10 +483,10 @@ void World::ensure_lanes(int lanes) {
   for (std::size_t b = 0; b < n; ++b)
     if (exported[b]) {
       halo_slot_[b] = static_cast<int>(halo_n_++);
-      lane_export_[lane_of(b)].push_back(static_cast<std::uint32_t>(b));
+      lanes_[lane_of(b)].exports.push_back(static_cast<std::uint32_t>(b));
     }
   halo_.resize(2 * halo_n_);
-  lanes_ = lanes;
+  lanes_stale_ = false;
 }
 
 void World::ensure_lists() {
@@ -486,25 +543,24 @@ void World::for_each_touching_pair(F&& f) const {
 // just after a rebuild too.  Each lane sums its balls' stiffnesses in the canonical order
 // (internal pairs, then cross pairs, ascending) and the lanes' minima are combined with min,
 // which is exact: the step does not depend on the lane or thread count.
-double World::lane_dt_min(int lane, int lanes, const Wall* walls) {
-  const LaneRange lr = lane_range(lane, lanes);
+double World::lane_dt_min(std::size_t lane, const Wall* walls) {
+  const Lane& ln = lanes_[lane];
   double* __restrict KT = kt_.data();
   double* __restrict KR = kr_.data();
-  for (std::size_t i = lr.b0; i < lr.b1; ++i) KT[i] = KR[i] = 0.0;
-  auto touching = [&](std::size_t i, std::size_t j, bool own_i, bool own_j) {
+  for (std::size_t i = ln.b0; i < ln.b1; ++i) KT[i] = KR[i] = 0.0;
+  auto touching = [&](std::size_t i, std::size_t j) {
     const double dx = x_[j] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
     if (dx * dx + dy * dy >= rs * rs) return;
     const double kn = law::series(kn_[i], kn_[j]), ks = law::series(ks_[i], ks_[j]);
-    if (own_i) KT[i] += kn, KR[i] += ks;
-    if (own_j) KT[j] += kn, KR[j] += ks;
+    if (i >= ln.b0 && i < ln.b1) KT[i] += kn, KR[i] += ks;
+    if (j >= ln.b0 && j < ln.b1) KT[j] += kn, KR[j] += ks;
   };
-  for (std::size_t k = prow_[lr.b0]; k < prow_[lr.b1]; ++k) touching(pi_[k], pj_[k], true, true);
-  for (const std::uint32_t k : lane_cross_[lane]) {
-    const auto i = static_cast<std::size_t>(ci_[k]), j = static_cast<std::size_t>(cj_[k]);
-    touching(i, j, i >= lr.b0 && i < lr.b1, j >= lr.b0 && j < lr.b1);
-  }
+  // the canonical order: internal pairs by index (lower lanes' rows first), then cross pairs
+  for (const std::uint32_t k : ln.in) touching(pi_[k], pj_[k]);
+  for (std::size_t k = prow_[ln.b0]; k < prow_[ln.b1]; ++k) touching(pi_[k], pj_[k]);
+  for (const std::uint32_t k : ln.cross) touching(ci_[k], cj_[k]);
   double dtmin = std::numeric_limits<double>::infinity();
-  for (std::size_t i = lr.b0; i < lr.b1; ++i) {
+  for (std::size_t i = ln.b0; i < ln.b1; ++i) {
     if (inv_m_[i] == 0.0) continue;
     for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
       const Wall& wl = walls[wwall_[e]];
@@ -533,14 +589,15 @@ double safe_dt(double safety, double dtmin) { return std::isfinite(dtmin) ? safe
 
 void World::refresh_dt() {
   ensure_lists();
-  const int lanes = nthreads();
-  ensure_lanes(lanes);
+  ensure_lanes(nthreads());
+  const std::size_t T = lanes_.size();
   kt_.resize(size());
   kr_.resize(size());
-  slots_.assign(static_cast<std::size_t>(lanes), Slot{});
-#pragma omp parallel num_threads(lanes)
-  for (int L = omp_get_thread_num(); L < lanes; L += omp_get_num_threads())
-    slots_[static_cast<std::size_t>(L)].v = lane_dt_min(L, lanes, walls_.data());
+  slots_.assign(T, Slot{});
+#pragma omp parallel num_threads(static_cast<int>(T))
+  for (auto L = static_cast<std::size_t>(omp_get_thread_num()); L < T;
+       L += static_cast<std::size_t>(omp_get_num_threads()))
+    slots_[L].v = lane_dt_min(L, walls_.data());
   double dtmin = std::numeric_limits<double>::infinity();
   for (const Slot& sl : slots_) dtmin = std::min(dtmin, sl.v);
   dt_ = safe_dt(settings_.dt_safety, dtmin);
@@ -558,46 +615,40 @@ double World::dt() {
 // One PFC cycle: contact forces from x(t) and v(t - dt/2), then the law of motion.
 //
 // The work of a step is split into lanes (world.h), one per thread, each a contiguous run of
-// balls that it alone writes: its internal pairs, every cross pair that touches it (a pair
-// across two lanes is computed by both, identically), then the motion of its balls.  A lane
-// reads a neighbouring lane's balls only through the halo, the copy published at the end of the
-// previous step, so the threads meet at one barrier per step.  The threads stay in one parallel
-// region until the Verlet list must be rebuilt (every ~100 steps); the rebuild decision, the
-// time-step refresh and the wall motion are computed by every thread from the same data, so
-// all reach the same result without talking.
+// balls that it alone writes: every pair force on them (a pair across two lanes is computed by
+// both, identically) and their motion.  A lane reads another lane's balls only through the
+// halo, the copy published at the end of the previous step, so the threads meet at one
+// barrier per step.  They stay in one parallel region until the Verlet list must be rebuilt
+// (every ~100 steps) or the lanes rebalanced; the rebuild decision, the time-step refresh and
+// the wall motion are computed by every thread from the same data, so all reach the same
+// result without talking.
 
 // Forces and motion of one lane's balls for one step; returns the lane's largest squared
 // displacement since the last list build.
-double World::lane_step(int lane, int lanes, double h, double gy, bool record, int parity,
+double World::lane_step(std::size_t lane, double h, double gy, bool record, int parity,
                         const Wall* walls, const Group* groups) {
-  const LaneRange lr = lane_range(lane, lanes);
+  Lane& ln = lanes_[lane];
   kernel::Hot* __restrict HOT = hot_.data();
   kernel::Acc* __restrict ACC = acc_.data();
   // Only the last step of a call records the internal pairs' normal forces and normals
   // (reporting reads them between calls): the other steps save that memory traffic.
   const kernel::PairList internal{pi_.data(),  pj_.data(),  pmu_.data(), pfs_.data(),
                                   record ? pfn_.data() : nullptr, pnx_.data(), pny_.data()};
-  // --- internal pairs, range by range, forces added straight into both balls ---
-  // (the accumulators were zeroed by the ball loop of the previous step)
-  for (std::size_t p = lr.p0; p < lr.p1; ++p) {
-    const std::size_t b = part_[p], e = part_[p + 1];
-    if (kind_ == kernel::Kind::avx2)
-      kernel::accumulate_pairs_avx2(HOT, ACC, internal, prow_[b], prow_[e], h);
-    else
-      kernel::accumulate_pairs_scalar(HOT, ACC, internal, prow_[b], prow_[e], h);
-  }
-  // --- cross pairs touching the lane, ascending: each ball gets them after its internal ones ---
-  const std::vector<std::uint32_t>& cl = lane_cross_[static_cast<std::size_t>(lane)];
-  const kernel::CrossLane cross{HOT,
-                                halo_.data() + static_cast<std::size_t>(parity) * halo_n_,
-                                halo_slot_.data(),
-                                ACC,
-                                {ci_.data(), cj_.data(), cmu_.data(), cfs_.data(), cfn_.data(),
-                                 cnx_.data(), cny_.data()},
-                                cfs_j_.data(),
-                                lr.b0,
-                                lr.b1};
-  kernel::accumulate_cross_scalar(cross, cl.data(), cl.size(), h);
+  const kernel::PairList cross{ci_.data(),  cj_.data(),  cmu_.data(), cfs_.data(),
+                               cfn_.data(), cnx_.data(), cny_.data()};
+  const kernel::Owned own{HOT, halo_.data() + static_cast<std::size_t>(parity) * halo_n_,
+                          halo_slot_.data(), ACC, ln.b0, ln.b1};
+  // Each ball sums its pairs in the canonical order, whatever the lanes: internal pairs by
+  // index (those of lower lanes' rows, then its lane's rows), then cross pairs by index.
+  // (The accumulators were zeroed by the ball loop of the previous step.)
+  kernel::accumulate_owned_scalar(own, internal, ln.in.data(), 0, ln.in.size(), ln.in_fs.data(), h);
+  const std::size_t k0 = prow_[ln.b0], k1 = prow_[ln.simd_end], k2 = prow_[ln.b1];
+  if (kind_ == kernel::Kind::avx2)
+    kernel::accumulate_pairs_avx2(HOT, ACC, internal, k0, k1, h);
+  else
+    kernel::accumulate_pairs_scalar(HOT, ACC, internal, k0, k1, h);
+  kernel::accumulate_owned_scalar(own, internal, nullptr, k1, k2 - k1, nullptr, h);
+  kernel::accumulate_owned_scalar(own, cross, ln.cross.data(), 0, ln.cross.size(), ln.cross_fs.data(), h);
 
   // --- ball loop: walls, gravity, damping, motion ---
   double* __restrict VX = vx_.data();
@@ -618,7 +669,7 @@ double World::lane_step(int lane, int lanes, double h, double gy, bool record, i
   const double* __restrict AL = alpha_.data();
   const std::size_t* __restrict WROW = wrow_.data();
   double maxd2 = 0;
-  for (std::size_t i = lr.b0; i < lr.b1; ++i) {
+  for (std::size_t i = ln.b0; i < ln.b1; ++i) {
     double fx = ACC[i].fx, fy = ACC[i].fy, tq = ACC[i].tq;
     ACC[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};  // ready for the next step
     for (std::size_t e = WROW[i]; e < WROW[i + 1]; ++e) {
@@ -671,17 +722,19 @@ double World::lane_step(int lane, int lanes, double h, double gy, bool record, i
   }
   // --- publish the balls other lanes read during the next step ---
   kernel::Hot* next = halo_.data() + static_cast<std::size_t>(parity ^ 1) * halo_n_;
-  for (const std::uint32_t b : lane_export_[static_cast<std::size_t>(lane)]) next[halo_slot_[b]] = HOT[b];
+  for (const std::uint32_t b : ln.exports) next[halo_slot_[b]] = HOT[b];
   return maxd2;
 }
 
-// Runs up to nsteps steps at time step h on `lanes` lanes, until a list rebuild is due;
-// returns the steps done (at least 1).
-long World::advance(long nsteps, double h, int lanes) {
-  const auto T = static_cast<std::size_t>(lanes);
+// Runs up to nsteps steps at time step h, until a list rebuild is due or the lanes should be
+// rebalanced; returns the steps done (at least 1).
+long World::advance(long nsteps, double h) {
+  const std::size_t T = lanes_.size();
+  constexpr long kRebalanceSteps = 1000;  // the lanes follow the threads' speed at least this often
+  if (T > 1) nsteps = std::min(nsteps, kRebalanceSteps);
   // the halo the first step reads: the current records
-  for (std::size_t L = 0; L < T; ++L)
-    for (const std::uint32_t b : lane_export_[L]) halo_[halo_slot_[b]] = hot_[b];
+  for (const Lane& ln : lanes_)
+    for (const std::uint32_t b : ln.exports) halo_[halo_slot_[b]] = hot_[b];
   slots_.assign(3 * T, Slot{});  // max displacement (two step parities), time-step minimum
   kt_.resize(size());
   kr_.resize(size());
@@ -694,12 +747,13 @@ long World::advance(long nsteps, double h, int lanes) {
   const double skin = settings_.skin;
   const bool fixed = settings_.fixed_dt > 0;
   long done = 0;
-#pragma omp parallel num_threads(lanes)
+#pragma omp parallel num_threads(static_cast<int>(T))
   {
-    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
-    std::vector<Wall>& wl = walls[static_cast<std::size_t>(t)];
-    std::vector<Group>& gr = groups[static_cast<std::size_t>(t)];
-    std::vector<double>& wd = wdisp[static_cast<std::size_t>(t)];
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nth = static_cast<std::size_t>(omp_get_num_threads());
+    std::vector<Wall>& wl = walls[t];
+    std::vector<Group>& gr = groups[t];
+    std::vector<double>& wd = wdisp[t];
     double step_h = h, clock = time_;
     long age = dt_age_;
     long s = 0;
@@ -716,8 +770,7 @@ long World::advance(long nsteps, double h, int lanes) {
         const double dmax = std::sqrt(max_slot(s - 1));
         if (2.0 * dmax > skin || dmax + wmax > skin) break;
         if (!fixed && age >= settings_.dt_refresh_steps) {
-          for (int L = t; L < lanes; L += nth)
-            slots_[2 * T + static_cast<std::size_t>(L)].v = lane_dt_min(L, lanes, wl.data());
+          for (std::size_t L = t; L < T; L += nth) slots_[2 * T + L].v = lane_dt_min(L, wl.data());
 #pragma omp barrier
           double dtmin = std::numeric_limits<double>::infinity();
           for (std::size_t L = 0; L < T; ++L) dtmin = std::min(dtmin, slots_[2 * T + L].v);
@@ -726,14 +779,18 @@ long World::advance(long nsteps, double h, int lanes) {
         }
       }
       const bool record = s + 1 == nsteps;
-      for (int L = t; L < lanes; L += nth)
-        slots_[static_cast<std::size_t>(s & 1) * T + static_cast<std::size_t>(L)].v =
-            lane_step(L, lanes, step_h, gy, record, static_cast<int>(s & 1), wl.data(), gr.data());
+      for (std::size_t L = t; L < T; L += nth) {
+        const double t0 = omp_get_wtime();
+        slots_[static_cast<std::size_t>(s & 1) * T + L].v =
+            lane_step(L, step_h, gy, record, static_cast<int>(s & 1), wl.data(), gr.data());
+        lanes_[L].seconds += omp_get_wtime() - t0;  // (timing steers the split only)
+        ++lanes_[L].steps;
+      }
       // rigid wall groups translate with their prescribed velocity
       for (std::size_t w = 0; w < wl.size(); ++w) {
         Wall& x = wl[w];
         if (x.group < 0) continue;
-        const Group& g = gr[x.group];
+        const Group& g = gr[static_cast<std::size_t>(x.group)];
         const double ddx = g.vx * step_h, ddy = g.vy * step_h;
         x.ax += ddx;
         x.ay += ddy;
@@ -761,6 +818,8 @@ long World::advance(long nsteps, double h, int lanes) {
       done = s;
     }
   }
+  // rebalance on the measured speeds, once they are worth a decision
+  if (T > 1 && lane_shares_.empty() && lanes_[0].steps >= kRebalanceSteps / 4) lanes_stale_ = true;
   return done;
 }
 
@@ -770,9 +829,8 @@ void World::step(long nsteps) {
     ensure_lists();
     const double h = dt();
     if (hot_dirty_ || hot_.size() != size()) refresh_hot();
-    const int lanes = nthreads();
-    ensure_lanes(lanes);
-    done += advance(nsteps - done, h, lanes);
+    ensure_lanes(nthreads());
+    done += advance(nsteps - done, h);
   }
 }
 

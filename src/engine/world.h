@@ -156,6 +156,15 @@ class World {
   kernel::Kind kernel_kind() const { return kind_; }
   void set_kernel_kind(kernel::Kind k) { kind_ = k; }
 
+  // Fixes the lanes' shares of the work (one positive number per lane; as many lanes as
+  // numbers, capped by the thread count) instead of following the threads' measured speed;
+  // empty restores that.  It changes who computes what, never a result: the determinism tests
+  // use it to force uneven splits.
+  void set_lane_shares(std::vector<double> shares);
+  // The balls of each lane as last built (for reports and tests).
+  std::vector<std::size_t> lane_sizes() const;
+  void set_serial_below(std::size_t n) { settings_.serial_below = n; }
+
   std::size_t pair_capacity() const { return pj_.size() + cj_.size(); }  // candidate pairs
   std::size_t cross_pairs() const { return cj_.size(); }
   long rebuild_count() const { return rebuilds_; }
@@ -168,16 +177,11 @@ class World {
   void refresh_dt();
   int nthreads() const;
   struct Group { double vx = 0, vy = 0, dx = 0, dy = 0; };
-  // The lanes: lane L of `lanes` owns index ranges [L K / lanes, (L+1) K / lanes), K =
-  // kPartitions, and so one contiguous run of balls; it computes their internal pairs, every
-  // cross pair that touches them, and their motion (see step()).
-  struct LaneRange { std::size_t b0, b1, p0, p1; };
-  LaneRange lane_range(int lane, int lanes) const;
   void ensure_lanes(int lanes);
-  double lane_dt_min(int lane, int lanes, const Wall* walls);
-  double lane_step(int lane, int lanes, double h, double gy, bool record, int parity,
+  double lane_dt_min(std::size_t lane, const Wall* walls);
+  double lane_step(std::size_t lane, double h, double gy, bool record, int parity,
                    const Wall* walls, const Group* groups);
-  long advance(long nsteps, double h, int lanes);
+  long advance(long nsteps, double h);
   template <class F>
   void for_each_touching_pair(F&& f) const;
 
@@ -234,20 +238,50 @@ class World {
   std::vector<double> cmu_;
   std::vector<double> cfn_, cnx_, cny_;
 
-  // Lanes (built for a lane count, stale after a rebuild).  lane_cross_[L]: the cross pairs
-  // with a ball in lane L, ascending.  A ball of a pair across two lanes is "exported": its
-  // owner copies its hot record to halo_[parity * halo_n_ + halo_slot_[b]] at the end of each
-  // step, and the other lane reads that copy during the next one (parity alternates with the
-  // steps, so the copy being read is never the one being written).
-  int lanes_ = 0;
-  std::vector<std::vector<std::uint32_t>> lane_cross_;
-  std::vector<std::vector<std::uint32_t>> lane_export_;
+  // Lanes: the unit of parallel work, one per thread.  A lane owns a contiguous run of balls
+  // and computes, for them alone, every pair force and the motion (see step()); the split
+  // follows the threads' measured speed, so a slower core gets less work.  Which lane computes
+  // what never changes a result: each ball still sums its pairs in the canonical order.
+  struct Lane {
+    std::size_t b0 = 0, b1 = 0;        // the balls it owns
+    std::size_t simd_end = 0;          // rows [b0, simd_end): both balls of every pair here
+    std::vector<std::uint32_t> in;     // internal pairs of lower lanes' rows with j here
+    std::vector<double> in_fs;         // ... and this side's copy of their shear history
+    std::vector<std::uint32_t> cross;  // cross pairs with a ball here, ascending
+    std::vector<double> cross_fs;      // ... and this side's history copy (where i is foreign)
+    std::vector<std::uint32_t> exports;  // its balls that other lanes read
+    double weight = 0;                 // estimated cost (pairs + kBallWeight per ball)
+    double seconds = 0;                // measured work time since the lanes were built
+    long steps = 0;
+  };
+  // Published copies of the exported balls' records: halo_[parity * halo_n_ + halo_slot_[b]],
+  // written by the owner at the end of a step and read by other lanes during the next one
+  // (parity alternates with the steps, so the copy being read is never the one being written).
+  std::vector<Lane> lanes_;
+  bool lanes_stale_ = true;
+  std::vector<double> lane_speed_;  // per lane index: smoothed weight per second
+  std::vector<double> lane_shares_;  // set_lane_shares
   std::vector<int> halo_slot_;
   std::vector<kernel::Hot> halo_;
   std::size_t halo_n_ = 0;
   struct alignas(64) Slot { double v = 0; };  // one per lane and cache line (no false sharing)
   std::vector<Slot> slots_;
   std::vector<double> kt_, kr_;          // refresh_dt's per-ball stiffness sums
+
+  // rebuild_lists' working memory, kept from build to build so that a rebuild reuses its
+  // pages instead of faulting fresh ones in (the peak memory is the same: a build needs the old
+  // and the new lists at once anyway)
+  struct ListScratch {
+    std::vector<int> pj, cj, ww;                 // the old lists (history transfer)
+    std::vector<double> pfs, cfs, wfs;
+    std::vector<std::size_t> prow, crow, wrow;
+    std::vector<std::size_t> cell, cstart;       // the cell grid (counting sort)
+    std::vector<int> items;
+    std::vector<double> sx, sy, sr;              // the balls in cell order
+    std::vector<std::uint32_t> nint, ncross, nwall;  // per row
+    std::vector<std::vector<int>> rows, walls;   // per thread: its rows' candidates, in order
+  };
+  ListScratch ls_;
 
   // candidate ball-wall pairs, CSR by ball
   std::vector<std::size_t> wrow_;

@@ -9,7 +9,9 @@
 // to settle: collisions, sliding contacts and list rebuilds all happen during the runs compared.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -57,6 +59,7 @@ World::Settings settings(int threads) {
   World::Settings s;
   s.g_level = 40.0;
   s.threads = threads;
+  s.serial_below = 0;  // a small pack: parallel anyway, or there would be nothing to compare
   return s;
 }
 
@@ -85,6 +88,7 @@ const std::string& settled_state() {
 std::uint64_t run_from_settled(int threads, long steps) {
   World w;
   load(w, settled_state());
+  w.set_serial_below(0);
   w.set_threads(threads);
   w.step(steps);
   return w.state_hash();
@@ -133,6 +137,51 @@ TEST(Determinism, SameHashForOneAndTwoThreadsAndRepeatedRuns) {
   EXPECT_EQ(a1, b2) << "1 vs 2 threads";
   EXPECT_EQ(a1, c1) << "1 thread, run twice";
   EXPECT_EQ(b2, d2) << "2 threads, run twice";
+}
+
+// The pack is below the size where the engine goes parallel on its own: here it is made to
+// split anyway, into every lane count up to four and into deliberately uneven lanes (as the
+// adaptive split makes on cores of unequal speed), with the AVX2 and the scalar contact kernel,
+// and every run must end in the same state.
+TEST(Determinism, SameHashForEveryThreadCountAndLaneSplit) {
+  struct Case {
+    int threads;
+    std::vector<double> shares;  // empty: the adaptive split
+    kernel::Kind kind = kernel::best_kind();
+  };
+  const Case cases[] = {{1, {}},
+                        {2, {}},
+                        {3, {}},
+                        {4, {}},
+                        {2, {1.0, 3.0}},
+                        {2, {6.0, 1.0}},
+                        {3, {1.0, 2.0, 7.0}},
+                        {1, {}, kernel::Kind::scalar},
+                        {2, {1.0, 3.0}, kernel::Kind::scalar}};
+  std::uint64_t first = 0;
+  for (const Case& c : cases) {
+    World w;
+    load(w, settled_state());
+    w.set_serial_below(0);
+    w.set_threads(c.threads);
+    w.set_lane_shares(c.shares);
+    w.set_kernel_kind(c.kind);
+    w.step(kN);
+    const std::vector<std::size_t> lanes = w.lane_sizes();
+    ASSERT_EQ(lanes.size(), static_cast<std::size_t>(c.threads));
+    if (!c.shares.empty()) {  // the split follows the shares (to within a ball's weight)
+      const double big = *std::max_element(c.shares.begin(), c.shares.end());
+      const double small = *std::min_element(c.shares.begin(), c.shares.end());
+      EXPECT_GT(static_cast<double>(*std::max_element(lanes.begin(), lanes.end())),
+                0.5 * big / small * static_cast<double>(*std::min_element(lanes.begin(), lanes.end())));
+    }
+    const std::uint64_t h = w.state_hash();
+    std::printf("  %d threads, %s kernel, lanes", c.threads, kernel::name(c.kind));
+    for (const std::size_t n : lanes) std::printf(" %zu", n);
+    std::printf(": %016llx\n", static_cast<unsigned long long>(h));
+    if (&c == &cases[0]) first = h;
+    EXPECT_EQ(h, first) << c.threads << " threads";
+  }
 }
 
 TEST(Determinism, SaveLoadRoundTripContinuesBitIdentically) {
