@@ -3,6 +3,9 @@
 # LAMMPS (Debian package lammps) on 1 and 2 MPI ranks, scarp on 1 and 2 threads.
 # Prints particle-steps per second of each and the ratios the engine issue asks for.
 #   bench/compare_lammps.sh [steps]      (default 20000, the shared case)
+# SCARP_BENCH_REPEATS=N (default 3) runs every configuration N times, interleaved, and keeps the
+# best rate of each: on a shared host the best of a few runs is the one least disturbed by the
+# neighbours, and the four configurations are treated alike.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-20000}
@@ -32,10 +35,18 @@ scarp_rate() {  # threads
     python3 -c "import json,sys; d=json.load(sys.stdin); print(d['particle_steps_per_s'], d['mean_contacts'], d['peak_rss_bytes_per_particle'])"
 }
 echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p')"
-l1=$(lmp_rate 1); echo "lammps 1 rank:   $l1 particle-steps/s"
-l2=$(lmp_rate 2); echo "lammps 2 ranks:  $l2 particle-steps/s"
-read -r s1 c1 m1 <<<"$(scarp_rate 1)"; echo "scarp 1 thread:  $s1 particle-steps/s (contacts/disk $c1, peak RSS $m1 B/particle)"
-read -r s2 c2 m2 <<<"$(scarp_rate 2)"; echo "scarp 2 threads: $s2 particle-steps/s (contacts/disk $c2, peak RSS $m2 B/particle)"
+repeats=${SCARP_BENCH_REPEATS:-3}
+best() { python3 -c "import sys; print(max(map(float, sys.argv[1:])))" "$@"; }
+l1=0; l2=0; s1=0; s2=0; m1=0; m2=0
+for r in $(seq "$repeats"); do
+  a=$(lmp_rate 1); echo "run $r: lammps 1 rank:   $a particle-steps/s"; l1=$(best "$l1" "$a")
+  a=$(lmp_rate 2); echo "run $r: lammps 2 ranks:  $a particle-steps/s"; l2=$(best "$l2" "$a")
+  read -r a c1 m <<<"$(scarp_rate 1)"; echo "run $r: scarp 1 thread:  $a particle-steps/s (contacts/disk $c1, peak RSS $m B/particle)"
+  s1=$(best "$s1" "$a"); m1=$(best "$m1" "$m")
+  read -r a c2 m <<<"$(scarp_rate 2)"; echo "run $r: scarp 2 threads: $a particle-steps/s (contacts/disk $c2, peak RSS $m B/particle)"
+  s2=$(best "$s2" "$a"); m2=$(best "$m2" "$m")
+done
+echo "best of $repeats: lammps 1 rank $l1, 2 ranks $l2; scarp 1 thread $s1, 2 threads $s2 particle-steps/s"
 python3 - "$l1" "$l2" "$s1" "$s2" "$m1" "$m2" <<'PY'
 import sys
 l1, l2, s1, s2, m1, m2 = map(float, sys.argv[1:])

@@ -247,7 +247,7 @@ void World::rebuild_lists() {
   for (std::size_t i = 0; i < n; ++i) {
     const auto cx = std::min(gx - 1, static_cast<std::size_t>((x_[i] - xmin) / h));
     const auto cy = std::min(gy - 1, static_cast<std::size_t>((y_[i] - ymin) / h));
-    S.cell[i] = cy * gx + cx;
+    S.cell[i] = static_cast<std::uint32_t>(cy * gx + cx);
     ++S.cstart[S.cell[i] + 1];
   }
   for (std::size_t c = 0; c < gx * gy; ++c) S.cstart[c + 1] += S.cstart[c];
@@ -256,7 +256,6 @@ void World::rebuild_lists() {
     std::vector<std::size_t> fill(S.cstart.begin(), S.cstart.end() - 1);
     for (std::size_t i = 0; i < n; ++i) S.items[fill[S.cell[i]]++] = static_cast<int>(i);
   }
-  S.sx.resize(n), S.sy.resize(n), S.sr.resize(n);
   S.nint.resize(n), S.ncross.resize(n), S.nwall.resize(n);
   const int nt = nthreads();
   S.rows.resize(static_cast<std::size_t>(nt));
@@ -286,12 +285,6 @@ void World::rebuild_lists() {
 
 #pragma omp parallel num_threads(nt)
   {
-    // the balls in cell order, so that a row of three cells is one contiguous run
-#pragma omp for schedule(static)
-    for (std::size_t e = 0; e < n; ++e) {
-      const auto i = static_cast<std::size_t>(S.items[e]);
-      S.sx[e] = x_[i], S.sy[e] = y_[i], S.sr[e] = r_[i];
-    }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto T = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t lo = t * n / T, hi = (t + 1) * n / T;
@@ -310,7 +303,7 @@ void World::rebuild_lists() {
         for (std::size_t e = S.cstart[yy * gx + x0]; e < S.cstart[yy * gx + x1 + 1]; ++e) {
           const int j = S.items[e];
           if (static_cast<std::size_t>(j) <= i) continue;
-          const double dx = S.sx[e] - xi, dy = S.sy[e] - yi, cut = ri + S.sr[e] + skin;
+          const double dx = x_[j] - xi, dy = y_[j] - yi, cut = ri + r_[j] + skin;
           if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
         }
       for (std::size_t a = start + 1; a < buf.size(); ++a)  // insertion sort: rows are short

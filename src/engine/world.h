@@ -1,13 +1,14 @@
 // The 2D DEM world: disks, line-segment walls, contacts, and the PFC step loop.
 //
 // Layout (see ARCHITECTURE.md): every per-ball quantity is its own flat array (structure of
-// arrays), so the two hot loops each stream only what they read:
-//   * the pair loop reads positions, velocities, spins and radii of both balls plus the pair's
-//     own parameters and shear history, and writes the pair's force into pair arrays;
-//   * the ball loop gathers its pairs' forces through a CSR adjacency in ascending pair order,
-//     adds walls and gravity, applies local damping and integrates.
-// No loop scatters into another thread's memory and no reduction depends on the thread count,
-// so the state after N steps is bit-identical for any number of OpenMP threads.
+// arrays), plus one 64-byte hot record per ball for the pair kernel, so the two hot loops
+// each stream only what they read:
+//   * the pair loop reads the hot records of both balls plus the pair's own friction and shear
+//     history, and adds the pair's force into per-ball accumulators;
+//   * the ball loop adds walls and gravity, applies local damping and integrates.
+// Threads work in lanes (contiguous runs of balls that only they write); every ball sums its
+// forces in one canonical order whatever the lanes, so the state after N steps is
+// bit-identical for any number of OpenMP threads.
 #pragma once
 
 #include <cstddef>
@@ -68,8 +69,9 @@ struct ContactRecord {
 
 class World {
  public:
-  // Index ranges that split the pair work (see the pair arrays below).  Fixed, not the thread
-  // count: it is part of the summation order, so results do not depend on threads.
+  // Index ranges that class the pairs as internal or cross (see the pair arrays below).  Fixed,
+  // not the thread count: it is part of the summation order, so results do not depend on
+  // threads.
   static constexpr std::size_t kPartitions = 8;
 
   struct Settings {
@@ -79,7 +81,7 @@ class World {
     double fixed_dt = 0.0;       // > 0: use this time step instead of the automatic one
     int dt_refresh_steps = 20;   // automatic step refreshed at this interval (and on changes)
     double skin = 0.3e-3;        // Verlet-list skin, m
-    int threads = 0;             // OpenMP threads; 0 = the OpenMP default (at most kPartitions)
+    int threads = 0;             // OpenMP threads; 0 = the OpenMP default
     std::size_t serial_below = 3000;  // fewer balls than this run on one thread
   };
 
@@ -220,11 +222,9 @@ class World {
 
   // Candidate ball-ball pairs (i < j) in rows by first ball, sorted by j.  The balls are cut
   // into kPartitions contiguous index ranges, fixed by the ball count alone.  A pair with both
-  // balls in one range is "internal": the thread that owns the range computes it and adds its
-  // force straight into both balls (no stored force, 16 bytes a pair).  A pair across ranges is
-  // "cross": its force is stored and each ball gathers it.  Every ball therefore sums its
-  // forces in one canonical order - internal pairs by pair index, then cross pairs by pair
-  // index, then walls, then gravity - whatever the thread count.
+  // balls in one range is "internal", a pair across ranges "cross".  Every ball sums its forces
+  // in one canonical order - internal pairs by pair index, then cross pairs by pair index, then
+  // walls, then gravity - whatever the thread count and the lanes.
   std::vector<std::size_t> part_;        // part_[p]..part_[p+1]: balls of range p
   std::vector<std::size_t> prow_;        // internal rows
   std::vector<int> pi_, pj_;
@@ -275,9 +275,9 @@ class World {
     std::vector<int> pj, cj, ww;                 // the old lists (history transfer)
     std::vector<double> pfs, cfs, wfs;
     std::vector<std::size_t> prow, crow, wrow;
-    std::vector<std::size_t> cell, cstart;       // the cell grid (counting sort)
+    std::vector<std::uint32_t> cell;             // the cell grid (counting sort); a row of
+    std::vector<std::size_t> cstart;             // three neighbouring cells is one run of items
     std::vector<int> items;
-    std::vector<double> sx, sy, sr;              // the balls in cell order
     std::vector<std::uint32_t> nint, ncross, nwall;  // per row
     std::vector<std::vector<int>> rows, walls;   // per thread: its rows' candidates, in order
   };
