@@ -35,6 +35,9 @@ void register_bench(CLI::App& app) {
       std::printf("list rebuilds        %ld\n", r.rebuilds);
       std::printf("candidate pairs      %zu (cross %zu)\n", r.candidate_pairs, r.cross_pairs);
       std::printf("unbalanced ratio     %.3g\n", r.unbalanced_ratio);
+      std::printf("lanes (balls)       ");
+      for (const std::size_t b : r.lane_balls) std::printf(" %zu", b);
+      std::printf("  (split by the threads' measured speed)\n");
     }
   });
 }

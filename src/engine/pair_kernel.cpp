@@ -109,12 +109,12 @@ __attribute__((target("avx2"))) inline void transpose4(__m256d& a, __m256d& b, _
 struct Lanes {
   __m256d x, y, vx, vy, w, r, kn, ks;
 };
-__attribute__((target("avx2"))) inline Lanes load4(const Hot* hot, int i0, int i1, int i2,
-                                                   int i3) {
-  const double* p0 = &hot[i0].x;
-  const double* p1 = &hot[i1].x;
-  const double* p2 = &hot[i2].x;
-  const double* p3 = &hot[i3].x;
+__attribute__((target("avx2"))) inline Lanes load4(const Hot* h0, const Hot* h1, const Hot* h2,
+                                                   const Hot* h3) {
+  const double* p0 = &h0->x;
+  const double* p1 = &h1->x;
+  const double* p2 = &h2->x;
+  const double* p3 = &h3->x;
   __m256d a = _mm256_load_pd(p0), b = _mm256_load_pd(p1), c = _mm256_load_pd(p2),
           d = _mm256_load_pd(p3);
   transpose4(a, b, c, d);
@@ -124,60 +124,70 @@ __attribute__((target("avx2"))) inline Lanes load4(const Hot* hot, int i0, int i
   return {a, b, c, d, e, f, g, q};
 }
 
+// Four contacts at once: contact() above, operation for operation.
+struct Contact4 {
+  __m256d fn, nx, ny, fs, fx, fy, ti, tj;  // tj is minus the moment arm times fs, as added to j
+};
+__attribute__((target("avx2"))) inline Contact4 contact4(const Lanes& a, const Lanes& b,
+                                                         __m256d mu, __m256d fs_old, double h) {
+  const __m256d tiny = _mm256_set1_pd(1e-300), half = _mm256_set1_pd(0.5),
+                one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd(),
+                hv = _mm256_set1_pd(h), sign = _mm256_set1_pd(-0.0);
+  const __m256d dx = _mm256_sub_pd(b.x, a.x), dy = _mm256_sub_pd(b.y, a.y);
+  const __m256d rs = _mm256_add_pd(a.r, b.r);
+  // std::max(d2, tiny) == max_pd(tiny, d2), NaN included
+  const __m256d d2 = _mm256_max_pd(tiny, _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+  const __m256d d = _mm256_sqrt_pd(d2), inv = _mm256_div_pd(one, d);
+  const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
+  const __m256d ov = _mm256_sub_pd(rs, d);
+  const __m256d hov = _mm256_mul_pd(half, ov);
+  const __m256d ai = _mm256_sub_pd(a.r, hov), aj = _mm256_sub_pd(b.r, hov);
+  const __m256d nny = _mm256_xor_pd(ny, sign);
+  __m256d vt = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(b.vx, a.vx), nny),
+                             _mm256_mul_pd(_mm256_sub_pd(b.vy, a.vy), nx));
+  vt = _mm256_sub_pd(vt, _mm256_mul_pd(b.w, aj));
+  vt = _mm256_sub_pd(vt, _mm256_mul_pd(a.w, ai));
+  // law::series: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
+  const __m256d skn = _mm256_add_pd(a.kn, b.kn), sks = _mm256_add_pd(a.ks, b.ks);
+  const __m256d kn = _mm256_and_pd(_mm256_cmp_pd(skn, zero, _CMP_GT_OQ),
+                                   _mm256_div_pd(_mm256_mul_pd(a.kn, b.kn), skn));
+  const __m256d ks = _mm256_and_pd(_mm256_cmp_pd(sks, zero, _CMP_GT_OQ),
+                                   _mm256_div_pd(_mm256_mul_pd(a.ks, b.ks), sks));
+  const __m256d fn = _mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), _mm256_mul_pd(kn, ov));
+  __m256d fs = _mm256_sub_pd(fs_old, _mm256_mul_pd(ks, _mm256_mul_pd(vt, hv)));
+  const __m256d cap = _mm256_mul_pd(mu, fn);
+  fs = _mm256_blendv_pd(fs, cap, _mm256_cmp_pd(fs, cap, _CMP_GT_OQ));
+  const __m256d ncap = _mm256_xor_pd(cap, sign);
+  fs = _mm256_blendv_pd(fs, ncap, _mm256_cmp_pd(fs, ncap, _CMP_LT_OQ));
+  const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, ny));
+  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, nx));
+  const __m256d ti = _mm256_mul_pd(ai, fs);
+  const __m256d tj = _mm256_xor_pd(_mm256_mul_pd(aj, fs), sign);
+  return {fn, nx, ny, fs, fx, fy, ti, tj};
+}
+
 }  // namespace
 
 __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* acc,
                                                            const PairList& p, std::size_t k0,
                                                            std::size_t k1, double h) {
-  const __m256d tiny = _mm256_set1_pd(1e-300), half = _mm256_set1_pd(0.5),
-                one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd(),
-                hv = _mm256_set1_pd(h), sign = _mm256_set1_pd(-0.0);
+  const __m256d zero = _mm256_setzero_pd();
   std::size_t k = k0;
   for (; k + 4 <= k1; k += 4) {
     const int* I = p.i + k;
     const int* J = p.j + k;
-    const Lanes a = load4(hot, I[0], I[1], I[2], I[3]);
-    const Lanes b = load4(hot, J[0], J[1], J[2], J[3]);
-    const __m256d dx = _mm256_sub_pd(b.x, a.x), dy = _mm256_sub_pd(b.y, a.y);
-    const __m256d rs = _mm256_add_pd(a.r, b.r);
-    // std::max(d2, tiny) == max_pd(tiny, d2), NaN included
-    const __m256d d2 = _mm256_max_pd(tiny, _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
-    const __m256d d = _mm256_sqrt_pd(d2), inv = _mm256_div_pd(one, d);
-    const __m256d nx = _mm256_mul_pd(dx, inv), ny = _mm256_mul_pd(dy, inv);
-    const __m256d ov = _mm256_sub_pd(rs, d);
-    const __m256d hov = _mm256_mul_pd(half, ov);
-    const __m256d ai = _mm256_sub_pd(a.r, hov), aj = _mm256_sub_pd(b.r, hov);
-    const __m256d nny = _mm256_xor_pd(ny, sign);
-    __m256d vt = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(b.vx, a.vx), nny),
-                               _mm256_mul_pd(_mm256_sub_pd(b.vy, a.vy), nx));
-    vt = _mm256_sub_pd(vt, _mm256_mul_pd(b.w, aj));
-    vt = _mm256_sub_pd(vt, _mm256_mul_pd(a.w, ai));
-    // law::series: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
-    const __m256d skn = _mm256_add_pd(a.kn, b.kn), sks = _mm256_add_pd(a.ks, b.ks);
-    const __m256d kn = _mm256_and_pd(_mm256_cmp_pd(skn, zero, _CMP_GT_OQ),
-                                     _mm256_div_pd(_mm256_mul_pd(a.kn, b.kn), skn));
-    const __m256d ks = _mm256_and_pd(_mm256_cmp_pd(sks, zero, _CMP_GT_OQ),
-                                     _mm256_div_pd(_mm256_mul_pd(a.ks, b.ks), sks));
-    const __m256d mu = _mm256_loadu_pd(p.mu + k), fs_old = _mm256_loadu_pd(p.fs + k);
-    const __m256d fn = _mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), _mm256_mul_pd(kn, ov));
-    __m256d fs = _mm256_sub_pd(fs_old, _mm256_mul_pd(ks, _mm256_mul_pd(vt, hv)));
-    const __m256d cap = _mm256_mul_pd(mu, fn);
-    fs = _mm256_blendv_pd(fs, cap, _mm256_cmp_pd(fs, cap, _CMP_GT_OQ));
-    const __m256d ncap = _mm256_xor_pd(cap, sign);
-    fs = _mm256_blendv_pd(fs, ncap, _mm256_cmp_pd(fs, ncap, _CMP_LT_OQ));
-    _mm256_storeu_pd(p.fs + k, fs);
+    const Lanes a = load4(hot + I[0], hot + I[1], hot + I[2], hot + I[3]);
+    const Lanes b = load4(hot + J[0], hot + J[1], hot + J[2], hot + J[3]);
+    const Contact4 c = contact4(a, b, _mm256_loadu_pd(p.mu + k), _mm256_loadu_pd(p.fs + k), h);
+    _mm256_storeu_pd(p.fs + k, c.fs);
     if (p.fn) {
-      _mm256_storeu_pd(p.fn + k, fn);
-      _mm256_storeu_pd(p.nx + k, nx);
-      _mm256_storeu_pd(p.ny + k, ny);
+      _mm256_storeu_pd(p.fn + k, c.fn);
+      _mm256_storeu_pd(p.nx + k, c.nx);
+      _mm256_storeu_pd(p.ny + k, c.ny);
     }
-    __m256d fx = _mm256_sub_pd(_mm256_mul_pd(fn, nx), _mm256_mul_pd(fs, ny));
-    __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, nx));
-    __m256d ti = _mm256_mul_pd(ai, fs);
-    __m256d tj = _mm256_xor_pd(_mm256_mul_pd(aj, fs), sign);
     // per-pair (fx, fy, t, 0) rows for i and j
-    __m256d zi = zero, zj = zero;
-    __m256d fxj = fx, fyj = fy;
+    __m256d fx = c.fx, fy = c.fy, ti = c.ti, zi = zero;
+    __m256d fxj = c.fx, fyj = c.fy, tj = c.tj, zj = zero;
     transpose4(fx, fy, ti, zi);    // fx = pair0 (fx fy ti 0), fy = pair1, ti = pair2, zi = pair3
     transpose4(fxj, fyj, tj, zj);
     const __m256d ri[4] = {fx, fy, ti, zi};
@@ -192,6 +202,63 @@ __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* 
   accumulate_pairs_scalar(hot, acc, p, k, k1, h);
 }
 
+// accumulate_owned_scalar, four pairs at a time: the forces in vector lanes, the ownership
+// choices (which record, which history, which accumulators) per pair, in pair order.
+__attribute__((target("avx2"))) void accumulate_owned_avx2(const Owned& o, const PairList& p,
+                                                           const unsigned* list, std::size_t k0,
+                                                           std::size_t count, double* fs_j,
+                                                           double h) {
+  std::size_t q = 0;
+  for (; q + 4 <= count; q += 4) {
+    std::size_t k[4], i[4], j[4];
+    bool own_i[4], own_j[4];
+    const Hot* pa[4];
+    const Hot* pb[4];
+    alignas(32) double mu[4], old[4];
+    for (int l = 0; l < 4; ++l) {
+      k[l] = list ? list[q + static_cast<std::size_t>(l)] : k0 + q + static_cast<std::size_t>(l);
+      i[l] = static_cast<std::size_t>(p.i[k[l]]);
+      j[l] = static_cast<std::size_t>(p.j[k[l]]);
+      own_i[l] = i[l] >= o.lo && i[l] < o.hi;
+      own_j[l] = j[l] >= o.lo && j[l] < o.hi;
+      pa[l] = own_i[l] ? o.hot + i[l] : o.halo + o.halo_slot[i[l]];
+      pb[l] = own_j[l] ? o.hot + j[l] : o.halo + o.halo_slot[j[l]];
+      mu[l] = p.mu[k[l]];
+      old[l] = own_i[l] ? p.fs[k[l]] : fs_j[q + static_cast<std::size_t>(l)];
+    }
+    const Contact4 c = contact4(load4(pa[0], pa[1], pa[2], pa[3]), load4(pb[0], pb[1], pb[2], pb[3]),
+                                _mm256_load_pd(mu), _mm256_load_pd(old), h);
+    alignas(32) double fn[4], nx[4], ny[4], fs[4], fx[4], fy[4], ti[4], tj[4];
+    _mm256_store_pd(fn, c.fn), _mm256_store_pd(nx, c.nx), _mm256_store_pd(ny, c.ny);
+    _mm256_store_pd(fs, c.fs), _mm256_store_pd(fx, c.fx), _mm256_store_pd(fy, c.fy);
+    _mm256_store_pd(ti, c.ti), _mm256_store_pd(tj, c.tj);
+    for (int l = 0; l < 4; ++l) {
+      if (own_i[l]) {
+        p.fs[k[l]] = fs[l];
+        if (p.fn) {
+          p.fn[k[l]] = fn[l];
+          p.nx[k[l]] = nx[l];
+          p.ny[k[l]] = ny[l];
+        }
+        Acc& ai = o.acc[i[l]];
+        ai.fx = ai.fx - fx[l];
+        ai.fy = ai.fy - fy[l];
+        ai.tq = ai.tq - ti[l];
+      } else {
+        fs_j[q + static_cast<std::size_t>(l)] = fs[l];
+      }
+      if (own_j[l]) {
+        Acc& aj = o.acc[j[l]];
+        aj.fx = aj.fx + fx[l];
+        aj.fy = aj.fy + fy[l];
+        aj.tq = aj.tq + tj[l];
+      }
+    }
+  }
+  if (q < count)
+    accumulate_owned_scalar(o, p, list ? list + q : nullptr, k0 + q, count - q, fs_j ? fs_j + q : nullptr, h);
+}
+
 Kind best_kind() {
   const char* env = std::getenv("SCARP_KERNEL");
   if (env && std::strcmp(env, "scalar") == 0) return Kind::scalar;
@@ -202,6 +269,10 @@ Kind best_kind() {
 void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
                            std::size_t k1, double h) {
   accumulate_pairs_scalar(hot, acc, p, k0, k1, h);
+}
+void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* list,
+                           std::size_t k0, std::size_t count, double* fs_j, double h) {
+  accumulate_owned_scalar(o, p, list, k0, count, fs_j, h);
 }
 Kind best_kind() { return Kind::scalar; }
 #endif

@@ -60,6 +60,8 @@ struct Owned {
 // p.fn may be null (nothing recorded).
 void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* list,
                              std::size_t k0, std::size_t count, double* fs_j, double h);
+void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* list,
+                           std::size_t k0, std::size_t count, double* fs_j, double h);
 
 enum class Kind { scalar, avx2 };
 Kind best_kind();            // AVX2 if the CPU has it and SCARP_KERNEL != "scalar"

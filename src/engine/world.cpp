@@ -634,14 +634,16 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
   // Each ball sums its pairs in the canonical order, whatever the lanes: internal pairs by
   // index (those of lower lanes' rows, then its lane's rows), then cross pairs by index.
   // (The accumulators were zeroed by the ball loop of the previous step.)
-  kernel::accumulate_owned_scalar(own, internal, ln.in.data(), 0, ln.in.size(), ln.in_fs.data(), h);
+  const bool avx2 = kind_ == kernel::Kind::avx2;
+  const auto owned = avx2 ? kernel::accumulate_owned_avx2 : kernel::accumulate_owned_scalar;
+  owned(own, internal, ln.in.data(), 0, ln.in.size(), ln.in_fs.data(), h);
   const std::size_t k0 = prow_[ln.b0], k1 = prow_[ln.simd_end], k2 = prow_[ln.b1];
-  if (kind_ == kernel::Kind::avx2)
+  if (avx2)
     kernel::accumulate_pairs_avx2(HOT, ACC, internal, k0, k1, h);
   else
     kernel::accumulate_pairs_scalar(HOT, ACC, internal, k0, k1, h);
-  kernel::accumulate_owned_scalar(own, internal, nullptr, k1, k2 - k1, nullptr, h);
-  kernel::accumulate_owned_scalar(own, cross, ln.cross.data(), 0, ln.cross.size(), ln.cross_fs.data(), h);
+  owned(own, internal, nullptr, k1, k2 - k1, nullptr, h);
+  owned(own, cross, ln.cross.data(), 0, ln.cross.size(), ln.cross_fs.data(), h);
 
   // --- ball loop: walls, gravity, damping, motion ---
   double* __restrict VX = vx_.data();

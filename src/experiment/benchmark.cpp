@@ -61,6 +61,7 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.rebuilds = w.rebuild_count();
   r.candidate_pairs = w.pair_capacity();
   r.cross_pairs = w.cross_pairs();
+  r.lane_balls = w.lane_sizes();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   r.peak_rss_bytes_per_particle =
@@ -76,7 +77,10 @@ std::string to_json(const BenchResult& r) {
     << ", \"particle_steps_per_s\": " << r.particle_steps_per_s
     << ", \"mean_contacts\": " << r.mean_contacts
     << ", \"peak_rss_bytes_per_particle\": " << r.peak_rss_bytes_per_particle
-    << ", \"rebuilds\": " << r.rebuilds << ", \"unbalanced_ratio\": " << r.unbalanced_ratio << "}";
+    << ", \"rebuilds\": " << r.rebuilds << ", \"unbalanced_ratio\": " << r.unbalanced_ratio
+    << ", \"lane_balls\": [";
+  for (std::size_t L = 0; L < r.lane_balls.size(); ++L) o << (L ? ", " : "") << r.lane_balls[L];
+  o << "]}";
   return o.str();
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace scarp {
 
@@ -28,6 +29,7 @@ struct BenchResult {
   long rebuilds = 0;
   std::size_t candidate_pairs = 0, cross_pairs = 0;
   double unbalanced_ratio = 0;
+  std::vector<std::size_t> lane_balls;  // the balls of each thread's lane at the end
 };
 
 BenchResult run_benchmark(const BenchOptions& opt);

@@ -174,4 +174,9 @@ TEST_F(BadInput, GoodInputRuns) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_NE(r.out.find("\"particles\": 2"), std::string::npos) << r.out;
+  // every key the issue names, and the lane split (one lane: a 2-disk bed runs serially)
+  for (const char* key : {"\"steps\": 3", "\"threads\": 1", "\"particle_steps_per_s\": ",
+                          "\"mean_contacts\": ", "\"peak_rss_bytes_per_particle\": ",
+                          "\"lane_balls\": [2]"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " not in " << r.out;
 }
