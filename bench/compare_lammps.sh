@@ -37,16 +37,20 @@ scarp_rate() {  # threads
 echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p')"
 repeats=${SCARP_BENCH_REPEATS:-3}
 best() { python3 -c "import sys; print(max(map(float, sys.argv[1:])))" "$@"; }
-l1=0; l2=0; s1=0; s2=0; m1=0; m2=0
+l1=0; l2=0; s1=0; s2=0; m1=0; m2=0; pairs=""
 for r in $(seq "$repeats"); do
   a=$(lmp_rate 1); echo "run $r: lammps 1 rank:   $a particle-steps/s"; l1=$(best "$l1" "$a")
   a=$(lmp_rate 2); echo "run $r: lammps 2 ranks:  $a particle-steps/s"; l2=$(best "$l2" "$a")
   read -r a c1 m <<<"$(scarp_rate 1)"; echo "run $r: scarp 1 thread:  $a particle-steps/s (contacts/disk $c1, peak RSS $m B/particle)"
-  s1=$(best "$s1" "$a"); m1=$(best "$m1" "$m")
+  s1=$(best "$s1" "$a"); m1=$(best "$m1" "$m"); b1=$a
   read -r a c2 m <<<"$(scarp_rate 2)"; echo "run $r: scarp 2 threads: $a particle-steps/s (contacts/disk $c2, peak RSS $m B/particle)"
   s2=$(best "$s2" "$a"); m2=$(best "$m2" "$m")
+  pairs="$pairs $(python3 -c "print($a / $b1)")"
 done
 echo "best of $repeats: lammps 1 rank $l1, 2 ranks $l2; scarp 1 thread $s1, 2 threads $s2 particle-steps/s"
+# the 2-thread/1-thread ratio of each run (its two timings a few seconds apart) and the median:
+# on a host whose cores change speed with the neighbours' load this pairs like with like
+python3 -c "import statistics, sys; r = list(map(float, sys.argv[1:])); print('scarp 2 threads / 1 thread, run by run: ' + ' '.join('%.2f' % x for x in r) + '  (median %.2f)' % statistics.median(r))" $pairs
 python3 - "$l1" "$l2" "$s1" "$s2" "$m1" "$m2" <<'PY'
 import sys
 l1, l2, s1, s2, m1, m2 = map(float, sys.argv[1:])
