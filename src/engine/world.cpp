@@ -400,6 +400,9 @@ void World::ensure_lanes(int lanes) {
   const auto T = static_cast<std::size_t>(lanes);
   if (!lanes_stale_ && lanes_.size() == T) return;
   constexpr double kBallWeight = 4.0;  // a ball's motion costs about four pair forces
+  auto weight = [&](std::size_t b) {  // the estimated cost of ball b: its pairs and its motion
+    return static_cast<double>(prow_[b + 1] - prow_[b] + crow_[b + 1] - crow_[b]) + kBallWeight;
+  };
   const std::size_t n = size();
   // measured speed of the last lanes (weight per second), smoothed
   if (lanes_.size() == T && lane_speed_.size() == T) {
@@ -422,7 +425,7 @@ void World::ensure_lanes(int lanes) {
   // cut the balls where the running cost reaches each lane's part
   double total = 0;
   for (std::size_t b = 0; b < n; ++b)
-    total += static_cast<double>(prow_[b + 1] - prow_[b] + crow_[b + 1] - crow_[b]) + kBallWeight;
+    total += weight(b);
   lanes_.assign(T, Lane{});
   {
     std::size_t b = 0;
@@ -432,7 +435,7 @@ void World::ensure_lanes(int lanes) {
       target += total * share[L] / share_sum;
       if (L + 1 == T) b = n;
       while (b < n && run < target) {
-        run += static_cast<double>(prow_[b + 1] - prow_[b] + crow_[b + 1] - crow_[b]) + kBallWeight;
+        run += weight(b);
         ++b;
       }
       lanes_[L].b1 = b;
@@ -457,7 +460,7 @@ void World::ensure_lanes(int lanes) {
         other.in_fs.push_back(pfs_[k]);
         exported[i] = exported[j] = 1;
       }
-      ln.weight += static_cast<double>(prow_[i + 1] - prow_[i] + crow_[i + 1] - crow_[i]) + kBallWeight;
+      ln.weight += weight(i);
     }
   }
   for (std::size_t k = 0; k < cj_.size(); ++k) {
