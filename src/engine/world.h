@@ -233,8 +233,7 @@ class World {
   std::vector<double> pfn_, pnx_, pny_;  // normal force and normal of the last step
   std::vector<std::size_t> crow_;        // cross rows
   std::vector<int> ci_, cj_;
-  std::vector<double> cfs_;              // shear history (the i side's copy)
-  std::vector<double> cfs_j_;            // the j side's copy (equal to cfs_ between steps)
+  std::vector<double> cfs_;              // shear history (the i side's copy; lanes hold the j side's)
   std::vector<double> cmu_;
   std::vector<double> cfn_, cnx_, cny_;
 
