@@ -58,35 +58,59 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
   }
 }
 
+namespace {
+
+// One pair of a lane kernel: which side the lane owns, and where it reads that side's inputs.
+struct OwnedPair {
+  std::size_t k, i, j;
+  bool own_i, own_j;
+  const Hot* a;
+  const Hot* b;
+  double fs_old;
+};
+
+inline OwnedPair owned_pair(const Owned& o, const PairList& p, std::size_t k, const double* fs_j_q) {
+  const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
+  const bool own_i = i >= o.lo && i < o.hi, own_j = j >= o.lo && j < o.hi;
+  return {k, i, j, own_i, own_j, own_i ? o.hot + i : o.halo + o.halo_slot[i],
+          own_j ? o.hot + j : o.halo + o.halo_slot[j], own_i ? p.fs[k] : *fs_j_q};
+}
+
+// Writes a lane pair's result: history, record and force on the i side if the lane owns it
+// (else the j side's history copy), force on the j side if it owns that.
+inline void apply_owned(const Owned& o, const PairList& p, const OwnedPair& e, const Contact& c,
+                        double* fs_j_q) {
+  const std::size_t k = e.k, i = e.i, j = e.j;
+  if (e.own_i) {
+    p.fs[k] = c.fs;
+    if (p.fn) {
+      p.fn[k] = c.fn;
+      p.nx[k] = c.nx;
+      p.ny[k] = c.ny;
+    }
+    Acc& ai = o.acc[i];
+    ai.fx = ai.fx - c.fx;
+    ai.fy = ai.fy - c.fy;
+    ai.tq = ai.tq - c.ti;  // (x - y is x + -y bit for bit: the forms agree with the gather)
+  } else {
+    *fs_j_q = c.fs;
+  }
+  if (e.own_j) {
+    Acc& aj = o.acc[j];
+    aj.fx = aj.fx + c.fx;
+    aj.fy = aj.fy + c.fy;
+    aj.tq = aj.tq + -c.tj;
+  }
+}
+
+}  // namespace
+
 void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* list,
                              std::size_t k0, std::size_t count, double* fs_j, double h) {
   for (std::size_t q = 0; q < count; ++q) {
-    const std::size_t k = list ? list[q] : k0 + q;
-    const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
-    const bool own_i = i >= o.lo && i < o.hi, own_j = j >= o.lo && j < o.hi;
-    const Hot& a = own_i ? o.hot[i] : o.halo[o.halo_slot[i]];
-    const Hot& b = own_j ? o.hot[j] : o.halo[o.halo_slot[j]];
-    const Contact c = contact(a, b, p.mu[k], own_i ? p.fs[k] : fs_j[q], h);
-    if (own_i) {
-      p.fs[k] = c.fs;
-      if (p.fn) {
-        p.fn[k] = c.fn;
-        p.nx[k] = c.nx;
-        p.ny[k] = c.ny;
-      }
-      Acc& ai = o.acc[i];
-      ai.fx = ai.fx - c.fx;
-      ai.fy = ai.fy - c.fy;
-      ai.tq = ai.tq - c.ti;  // (x - y is x + -y bit for bit: the forms agree with the gather)
-    } else {
-      fs_j[q] = c.fs;
-    }
-    if (own_j) {
-      Acc& aj = o.acc[j];
-      aj.fx = aj.fx + c.fx;
-      aj.fy = aj.fy + c.fy;
-      aj.tq = aj.tq + -c.tj;
-    }
+    double* fs_j_q = fs_j ? fs_j + q : nullptr;  // (read only where i is foreign: lists only)
+    const OwnedPair e = owned_pair(o, p, list ? list[q] : k0 + q, fs_j_q);
+    apply_owned(o, p, e, contact(*e.a, *e.b, p.mu[e.k], e.fs_old, h), fs_j_q);
   }
 }
 
@@ -210,50 +234,22 @@ __attribute__((target("avx2"))) void accumulate_owned_avx2(const Owned& o, const
                                                            double h) {
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
-    std::size_t k[4], i[4], j[4];
-    bool own_i[4], own_j[4];
-    const Hot* pa[4];
-    const Hot* pb[4];
+    OwnedPair e[4];
     alignas(32) double mu[4], old[4];
-    for (int l = 0; l < 4; ++l) {
-      k[l] = list ? list[q + static_cast<std::size_t>(l)] : k0 + q + static_cast<std::size_t>(l);
-      i[l] = static_cast<std::size_t>(p.i[k[l]]);
-      j[l] = static_cast<std::size_t>(p.j[k[l]]);
-      own_i[l] = i[l] >= o.lo && i[l] < o.hi;
-      own_j[l] = j[l] >= o.lo && j[l] < o.hi;
-      pa[l] = own_i[l] ? o.hot + i[l] : o.halo + o.halo_slot[i[l]];
-      pb[l] = own_j[l] ? o.hot + j[l] : o.halo + o.halo_slot[j[l]];
-      mu[l] = p.mu[k[l]];
-      old[l] = own_i[l] ? p.fs[k[l]] : fs_j[q + static_cast<std::size_t>(l)];
+    for (std::size_t l = 0; l < 4; ++l) {
+      e[l] = owned_pair(o, p, list ? list[q + l] : k0 + q + l, fs_j ? fs_j + q + l : nullptr);
+      mu[l] = p.mu[e[l].k];
+      old[l] = e[l].fs_old;
     }
-    const Contact4 c = contact4(load4(pa[0], pa[1], pa[2], pa[3]), load4(pb[0], pb[1], pb[2], pb[3]),
+    const Contact4 c = contact4(load4(e[0].a, e[1].a, e[2].a, e[3].a), load4(e[0].b, e[1].b, e[2].b, e[3].b),
                                 _mm256_load_pd(mu), _mm256_load_pd(old), h);
     alignas(32) double fn[4], nx[4], ny[4], fs[4], fx[4], fy[4], ti[4], tj[4];
     _mm256_store_pd(fn, c.fn), _mm256_store_pd(nx, c.nx), _mm256_store_pd(ny, c.ny);
     _mm256_store_pd(fs, c.fs), _mm256_store_pd(fx, c.fx), _mm256_store_pd(fy, c.fy);
     _mm256_store_pd(ti, c.ti), _mm256_store_pd(tj, c.tj);
-    for (int l = 0; l < 4; ++l) {
-      if (own_i[l]) {
-        p.fs[k[l]] = fs[l];
-        if (p.fn) {
-          p.fn[k[l]] = fn[l];
-          p.nx[k[l]] = nx[l];
-          p.ny[k[l]] = ny[l];
-        }
-        Acc& ai = o.acc[i[l]];
-        ai.fx = ai.fx - fx[l];
-        ai.fy = ai.fy - fy[l];
-        ai.tq = ai.tq - ti[l];
-      } else {
-        fs_j[q + static_cast<std::size_t>(l)] = fs[l];
-      }
-      if (own_j[l]) {
-        Acc& aj = o.acc[j[l]];
-        aj.fx = aj.fx + fx[l];
-        aj.fy = aj.fy + fy[l];
-        aj.tq = aj.tq + tj[l];
-      }
-    }
+    for (std::size_t l = 0; l < 4; ++l)  // (contact4's tj is already negated: -tj is exact)
+      apply_owned(o, p, e[l], Contact{fx[l], fy[l], fs[l], ti[l], -tj[l], fn[l], nx[l], ny[l]},
+                  fs_j ? fs_j + q + l : nullptr);
   }
   if (q < count)
     accumulate_owned_scalar(o, p, list ? list + q : nullptr, k0 + q, count - q, fs_j ? fs_j + q : nullptr, h);

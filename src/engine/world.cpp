@@ -485,13 +485,20 @@ void World::ensure_lanes(int lanes) {
   lanes_stale_ = false;
 }
 
+namespace {
+// The Verlet criterion: the list has expired once a ball has moved more than skin/2, or a ball
+// plus a wall more than the skin, since it was built (max_disp2: the largest squared ball
+// displacement; wall_disp: each wall's).
+bool list_expired(double max_disp2, const std::vector<double>& wall_disp, double skin) {
+  double wmax = 0;
+  for (const double d : wall_disp) wmax = std::max(wmax, d);
+  const double dmax = std::sqrt(max_disp2);
+  return 2.0 * dmax > skin || dmax + wmax > skin;
+}
+}  // namespace
+
 void World::ensure_lists() {
-  if (!lists_dirty_) {
-    double wmax = 0;
-    for (double d : wall_disp_) wmax = std::max(wmax, d);
-    const double dmax = std::sqrt(max_disp2_);
-    if (2.0 * dmax > settings_.skin || dmax + wmax > settings_.skin) lists_dirty_ = true;
-  }
+  if (!lists_dirty_ && list_expired(max_disp2_, wall_disp_, settings_.skin)) lists_dirty_ = true;
   if (lists_dirty_) rebuild_lists();
   if (params_dirty_) refresh_pair_params();
 }
@@ -579,9 +586,12 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   return dtmin;
 }
 
-namespace {
-double safe_dt(double safety, double dtmin) { return std::isfinite(dtmin) ? safety * dtmin : 1e-6; }
-}  // namespace
+// The time step from the lanes' minima (min is exact: any lane count gives the same step).
+double World::dt_from_lanes(double safety, const Slot* minima, std::size_t lanes) {
+  double dtmin = std::numeric_limits<double>::infinity();
+  for (std::size_t L = 0; L < lanes; ++L) dtmin = std::min(dtmin, minima[L].v);
+  return std::isfinite(dtmin) ? safety * dtmin : 1e-6;
+}
 
 void World::refresh_dt() {
   ensure_lists();
@@ -594,9 +604,7 @@ void World::refresh_dt() {
   for (auto L = static_cast<std::size_t>(omp_get_thread_num()); L < T;
        L += static_cast<std::size_t>(omp_get_num_threads()))
     slots_[L].v = lane_dt_min(L, walls_.data());
-  double dtmin = std::numeric_limits<double>::infinity();
-  for (const Slot& sl : slots_) dtmin = std::min(dtmin, sl.v);
-  dt_ = safe_dt(settings_.dt_safety, dtmin);
+  dt_ = dt_from_lanes(settings_.dt_safety, slots_.data(), T);
   dt_dirty_ = false;
   dt_age_ = 0;
 }
@@ -763,16 +771,11 @@ long World::advance(long nsteps, double h) {
     for (; s < nsteps; ++s) {
       if (s > 0) {
         // the list check of ensure_lists(), on the displacements of the step just done
-        double wmax = 0;
-        for (const double d : wd) wmax = std::max(wmax, d);
-        const double dmax = std::sqrt(max_slot(s - 1));
-        if (2.0 * dmax > skin || dmax + wmax > skin) break;
+        if (list_expired(max_slot(s - 1), wd, skin)) break;
         if (!fixed && age >= settings_.dt_refresh_steps) {
           for (std::size_t L = t; L < T; L += nth) slots_[2 * T + L].v = lane_dt_min(L, wl.data());
 #pragma omp barrier
-          double dtmin = std::numeric_limits<double>::infinity();
-          for (std::size_t L = 0; L < T; ++L) dtmin = std::min(dtmin, slots_[2 * T + L].v);
-          step_h = safe_dt(settings_.dt_safety, dtmin);
+          step_h = dt_from_lanes(settings_.dt_safety, slots_.data() + 2 * T, T);
           age = 0;
         }
       }

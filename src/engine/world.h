@@ -265,6 +265,7 @@ class World {
   std::size_t halo_n_ = 0;
   struct alignas(64) Slot { double v = 0; };  // one per lane and cache line (no false sharing)
   std::vector<Slot> slots_;
+  static double dt_from_lanes(double safety, const Slot* minima, std::size_t lanes);
   std::vector<double> kt_, kr_;          // refresh_dt's per-ball stiffness sums
 
   // rebuild_lists' working memory, kept from build to build so that a rebuild reuses its
