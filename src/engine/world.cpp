@@ -12,8 +12,33 @@
 #include <stdexcept>
 
 #include "engine/contact_law.h"
+#include "engine/wall_kernel.h"
 
 namespace scarp {
+
+namespace {
+// One ball's wall candidates resolved (kernel::resolve_wall_contacts), on the stack for the
+// usual handful of walls.
+struct WallScratch {
+  static constexpr std::size_t kStack = 16;
+  kernel::WallGeometry gs[kStack];
+  unsigned char ls[kStack];
+  std::vector<kernel::WallGeometry> gv;
+  std::vector<unsigned char> lv;
+  const kernel::WallGeometry* g;
+  const unsigned char* live;
+  WallScratch(const Wall* walls, const int* cand, std::size_t n, double x, double y, double r) {
+    kernel::WallGeometry* pg = gs;
+    unsigned char* pl = ls;
+    if (n > kStack) {
+      gv.resize(n), lv.resize(n);
+      pg = gv.data(), pl = lv.data();
+    }
+    kernel::resolve_wall_contacts(walls, cand, n, x, y, r, pg, pl);
+    g = pg, live = pl;
+  }
+};
+}  // namespace
 
 
 // Small worlds run on one thread (Settings::serial_below): there the barriers cost more than
@@ -61,13 +86,31 @@ std::size_t World::add_ball(double x, double y, double r, const BallMaterial& ma
   return x_.size() - 1;
 }
 
-std::size_t World::add_wall(const Wall& w) {
+namespace {
+// A wall must have a length (a sliding one may start as a point), finite ends, a side of
+// -1, 0, +1 and groups >= -1.
+void check_wall(const Wall& w) {
   const double len = std::hypot(w.bx - w.ax, w.by - w.ay);
-  if (!(len > 0.0) || !std::isfinite(len)) throw std::invalid_argument("wall has zero length");
+  const bool sliding = w.end_a_group != kEndFollowsWall;
+  if (!std::isfinite(len) || !(len > 0.0 || (sliding && len == 0.0)))
+    throw std::invalid_argument("wall has zero length");
+  if (w.side < -1 || w.side > 1) throw std::invalid_argument("wall side must be -1, 0 or 1");
+  if (w.group < -1 || (sliding && w.end_a_group < -1))
+    throw std::invalid_argument("wall group must be >= -1");
+}
+}  // namespace
+
+void World::add_group_of(const Wall& w) {
+  for (const int g : {w.group, w.end_a_group})
+    if (g >= 0 && static_cast<std::size_t>(g) >= groups_.size())
+      groups_.resize(static_cast<std::size_t>(g) + 1);
+}
+
+std::size_t World::add_wall(const Wall& w) {
+  check_wall(w);
   walls_.push_back(w);
   wall_disp_.push_back(0);
-  if (w.group >= 0 && static_cast<std::size_t>(w.group) >= groups_.size())
-    groups_.resize(static_cast<std::size_t>(w.group) + 1);
+  add_group_of(w);
   lists_dirty_ = true;
   dt_dirty_ = true;
   return walls_.size() - 1;
@@ -120,6 +163,18 @@ void World::set_ball_density(std::size_t i, double rho) {
   m_[i] = m;
   inv_m_[i] = 1.0 / m;
   inv_i_[i] = 2.0 / (m * r_[i] * r_[i]);
+  dt_dirty_ = true;
+}
+
+void World::set_wall(std::size_t k, const Wall& w) {
+  if (k >= walls_.size()) throw std::invalid_argument("set_wall: no such wall");
+  check_wall(w);
+  walls_[k] = w;
+  wall_disp_[k] = 0;
+  add_group_of(w);
+  for (std::size_t e = 0; e < wwall_.size(); ++e)
+    if (wwall_[e] == static_cast<int>(k)) wfs_[e] = wfn_[e] = wfx_[e] = wfy_[e] = 0.0;
+  lists_dirty_ = true;
   dt_dirty_ = true;
 }
 
@@ -565,12 +620,11 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   double dtmin = std::numeric_limits<double>::infinity();
   for (std::size_t i = ln.b0; i < ln.b1; ++i) {
     if (inv_m_[i] == 0.0) continue;
-    for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
-      const Wall& wl = walls[wwall_[e]];
-      double cx, cy;
-      law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, x_[i], y_[i], cx, cy);
-      const double dx = x_[i] - cx, dy = y_[i] - cy;
-      if (dx * dx + dy * dy < r_[i] * r_[i]) {
+    if (const std::size_t nw = wrow_[i + 1] - wrow_[i]; nw > 0) {
+      const WallScratch ws(walls, wwall_.data() + wrow_[i], nw, x_[i], y_[i], r_[i]);
+      for (std::size_t q = 0; q < nw; ++q) {
+        if (!ws.live[q] || !(ws.g[q].d2 < r_[i] * r_[i])) continue;
+        const Wall& wl = walls[wwall_[wrow_[i] + q]];
         KT[i] += law::series(kn_[i], wl.kn);
         KR[i] += law::series(ks_[i], wl.ks);
       }
@@ -678,31 +732,31 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
   for (std::size_t i = ln.b0; i < ln.b1; ++i) {
     double fx = ACC[i].fx, fy = ACC[i].fy, tq = ACC[i].tq;
     ACC[i] = kernel::Acc{0.0, 0.0, 0.0, 0.0};  // ready for the next step
-    for (std::size_t e = WROW[i]; e < WROW[i + 1]; ++e) {
-      const Wall& wl = walls[wwall_[e]];
-      double cx, cy;
-      law::closest_on_segment(wl.ax, wl.ay, wl.bx, wl.by, XW[i], YW[i], cx, cy);
-      const double dx = XW[i] - cx, dy = YW[i] - cy;
-      const double d = std::sqrt(std::max(dx * dx + dy * dy, 1e-300)), inv = 1.0 / d;
-      const double nx = dx * inv, ny = dy * inv, ov = R[i] - d;
-      const double a = R[i] - 0.5 * ov;
-      double wvx = 0, wvy = 0;
-      if (wl.group >= 0) {
-        wvx = groups[wl.group].vx;
-        wvy = groups[wl.group].vy;
+    if (const std::size_t nw = WROW[i + 1] - WROW[i]; nw > 0) {
+      const WallScratch ws(walls, wwall_.data() + WROW[i], nw, XW[i], YW[i], R[i]);
+      for (std::size_t q = 0; q < nw; ++q) {
+        const std::size_t e = WROW[i] + q;
+        if (!ws.live[q]) {  // a point of the boundary another contact already counts
+          wfs_[e] = wfn_[e] = wfx_[e] = wfy_[e] = 0.0;
+          continue;
+        }
+        const Wall& wl = walls[wwall_[e]];
+        double wvx = 0, wvy = 0;
+        if (wl.group >= 0) {
+          wvx = groups[wl.group].vx;
+          wvy = groups[wl.group].vy;
+        }
+        const kernel::WallForce f =
+            kernel::wall_force(ws.g[q], wl, XW[i], YW[i], R[i], VX[i], VY[i], W[i], kn_[i],
+                               ks_[i], mu_[i], wvx, wvy, wfs_[e], h);
+        wfs_[e] = f.fs;
+        wfn_[e] = f.fn;
+        wfx_[e] = f.fx;
+        wfy_[e] = f.fy;
+        fx += f.fx;
+        fy += f.fy;
+        tq += f.tq;
       }
-      const double vt = (VX[i] - wvx) * -ny + (VY[i] - wvy) * nx - W[i] * a;
-      const double fn = law::normal_force(law::series(kn_[i], wl.kn), ov);
-      const double fs = law::shear_force(wfs_[e], law::series(ks_[i], wl.ks), vt * h,
-                                         law::pair_friction(mu_[i], wl.mu), fn);
-      const double bx = fn * nx - fs * ny, by = fn * ny + fs * nx;
-      wfs_[e] = fs;
-      wfn_[e] = fn;
-      wfx_[e] = bx;
-      wfy_[e] = by;
-      fx += bx;
-      fy += by;
-      tq += -a * fs;
     }
     fy += M[i] * gy;
     FX[i] = fx;
@@ -790,14 +844,24 @@ long World::advance(long nsteps, double h) {
       // rigid wall groups translate with their prescribed velocity
       for (std::size_t w = 0; w < wl.size(); ++w) {
         Wall& x = wl[w];
-        if (x.group < 0) continue;
-        const Group& g = gr[static_cast<std::size_t>(x.group)];
-        const double ddx = g.vx * step_h, ddy = g.vy * step_h;
-        x.ax += ddx;
-        x.ay += ddy;
-        x.bx += ddx;
-        x.by += ddy;
-        wd[w] += std::hypot(ddx, ddy);
+        const int ga = x.end_a_group == kEndFollowsWall ? x.group : x.end_a_group;
+        if (x.group < 0 && ga < 0) continue;
+        double da = 0, db = 0;
+        if (ga >= 0) {
+          const Group& g = gr[static_cast<std::size_t>(ga)];
+          const double ddx = g.vx * step_h, ddy = g.vy * step_h;
+          x.ax += ddx;
+          x.ay += ddy;
+          da = std::hypot(ddx, ddy);
+        }
+        if (x.group >= 0) {
+          const Group& g = gr[static_cast<std::size_t>(x.group)];
+          const double ddx = g.vx * step_h, ddy = g.vy * step_h;
+          x.bx += ddx;
+          x.by += ddy;
+          db = std::hypot(ddx, ddy);
+        }
+        wd[w] += std::max(da, db);  // no point of the wall moved farther
       }
       for (Group& g : gr) {
         g.dx += g.vx * step_h;
@@ -954,6 +1018,10 @@ std::vector<ContactRecord> World::contacts() const {
 }
 
 namespace {
+// The world state's signature and format: "SCRW" was format 1 (walls two-sided, copied as
+// raw structs); format 2 adds Wall::side, written field by field.
+constexpr std::uint32_t kStateMagicV1 = 0x53435257;
+constexpr std::uint32_t kStateMagic = 0x32575243;  // "CRW2"
 struct Fnv {
   std::uint64_t h = 1469598103934665603ull;
   void bytes(const void* p, std::size_t n) {
@@ -984,6 +1052,27 @@ void get(std::istream& in, T& v) {
   in.read(reinterpret_cast<char*>(&v), sizeof(T));
   if (!in) throw std::runtime_error("world state is truncated");
 }
+// Walls field by field: a struct's padding bytes must not reach the file.
+void put_walls(std::ostream& o, const std::vector<Wall>& v) {
+  put(o, static_cast<std::uint64_t>(v.size()));
+  for (const Wall& w : v) {
+    put(o, w.ax), put(o, w.ay), put(o, w.bx), put(o, w.by), put(o, w.kn), put(o, w.ks);
+    put(o, w.mu), put(o, w.group), put(o, w.label), put(o, w.side), put(o, w.end_a_group);
+  }
+}
+void get_walls(std::istream& in, std::vector<Wall>& v) {
+  std::uint64_t n = 0;
+  get(in, n);
+  if (n > (1u << 20)) throw std::runtime_error("world state has an implausible wall count");
+  v.assign(static_cast<std::size_t>(n), Wall{});
+  for (Wall& w : v) {
+    get(in, w.ax), get(in, w.ay), get(in, w.bx), get(in, w.by), get(in, w.kn), get(in, w.ks);
+    get(in, w.mu), get(in, w.group), get(in, w.label), get(in, w.side), get(in, w.end_a_group);
+    if (w.side < -1 || w.side > 1) throw std::runtime_error("world state has a bad wall side");
+    if (w.end_a_group < kEndFollowsWall)
+      throw std::runtime_error("world state has a bad wall group");
+  }
+}
 template <class T>
 void get_vec(std::istream& in, std::vector<T>& v, std::uint64_t limit) {
   std::uint64_t n = 0;
@@ -1007,14 +1096,18 @@ std::uint64_t World::state_hash() const {
   Fnv f;
   f.vec(x_), f.vec(y_), f.vec(th_), f.vec(vx_), f.vec(vy_), f.vec(w_);
   f.vec(pfs_), f.vec(cfs_), f.vec(wfs_);
-  for (const Wall& w : walls_) f.bytes(&w, sizeof(Wall));
+  for (const Wall& w : walls_) {  // field by field (no padding bytes); side only when set, so
+    f.bytes(&w.ax, 7 * sizeof(double));  // a world of two-sided walls hashes as before it existed
+    f.bytes(&w.group, sizeof w.group), f.bytes(&w.label, sizeof w.label);
+    if (w.side != 0) f.bytes(&w.side, sizeof w.side);
+    if (w.end_a_group != kEndFollowsWall) f.bytes(&w.end_a_group, sizeof w.end_a_group);
+  }
   f.bytes(&time_, sizeof time_);
   return f.h;
 }
 
 void World::save_state(std::ostream& o) const {
-  const std::uint32_t magic = 0x53435257;  // "SCRW"
-  put(o, magic);
+  put(o, kStateMagic);
   // field by field: a struct's padding bytes must not reach the file
   put(o, settings_.g_level), put(o, settings_.g0), put(o, settings_.dt_safety);
   put(o, settings_.fixed_dt), put(o, settings_.dt_refresh_steps), put(o, settings_.skin);
@@ -1034,14 +1127,18 @@ void World::save_state(std::ostream& o) const {
   put_vec(o, cfn_), put_vec(o, cnx_), put_vec(o, cny_);
   put_vec(o, wrow_), put_vec(o, wwall_), put_vec(o, wfs_), put_vec(o, wfn_);
   put_vec(o, wfx_), put_vec(o, wfy_);
-  put_vec(o, walls_);
+  put_walls(o, walls_);
   put_vec(o, groups_);
 }
 
 void World::load_state(std::istream& in) {
   std::uint32_t magic = 0;
   get(in, magic);
-  if (magic != 0x53435257) throw std::runtime_error("not a scarp world state");
+  if (magic == kStateMagicV1)
+    throw std::runtime_error(
+        "world state of an older scarp (format 1, before one-sided walls and shared wall "
+        "corners): rerun the stage that wrote it");
+  if (magic != kStateMagic) throw std::runtime_error("not a scarp world state");
   World w;
   get(in, w.settings_.g_level), get(in, w.settings_.g0), get(in, w.settings_.dt_safety);
   get(in, w.settings_.fixed_dt), get(in, w.settings_.dt_refresh_steps), get(in, w.settings_.skin);
@@ -1064,7 +1161,7 @@ void World::load_state(std::istream& in) {
   get_vec(in, cfn, L), get_vec(in, cnx, L), get_vec(in, cny, L);
   get_vec(in, w.wrow_, L), get_vec(in, w.wwall_, L), get_vec(in, w.wfs_, L), get_vec(in, w.wfn_, L);
   get_vec(in, w.wfx_, L), get_vec(in, w.wfy_, L);
-  get_vec(in, w.walls_, L);
+  get_walls(in, w.walls_);
   get_vec(in, w.groups_, L);
   const std::size_t n = w.x_.size();
   const auto same = [n](const auto& v) { return v.size() == n; };
@@ -1109,8 +1206,9 @@ void World::load_state(std::istream& in) {
     if (ww < 0 || static_cast<std::size_t>(ww) >= w.walls_.size())
       throw std::runtime_error("world state has a bad wall index");
   for (const Wall& wl : w.walls_)
-    if (wl.group >= 0 && static_cast<std::size_t>(wl.group) >= w.groups_.size())
-      throw std::runtime_error("world state has a bad wall group");
+    for (const int g : {wl.group, wl.end_a_group})
+      if (g >= 0 && static_cast<std::size_t>(g) >= w.groups_.size())
+        throw std::runtime_error("world state has a bad wall group");
   w.pi_.resize(w.pj_.size());
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = w.prow_[i]; k < w.prow_[i + 1]; ++k) w.pi_[k] = static_cast<int>(i);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "engine/pair_kernel.h"
+#include "engine/wall.h"
 
 namespace scarp {
 
@@ -30,16 +31,6 @@ struct BallMaterial {
   double ks = 0.5e7 / 3.0;  // ball shear stiffness, N/m
   double mu = 0.73;         // friction coefficient
   double alpha = 0.7;       // PFC local damping coefficient
-};
-
-// A rigid line-segment wall.  Walls in the same group >= 0 move together with the group's
-// prescribed velocity; group -1 is fixed.
-struct Wall {
-  double ax = 0, ay = 0, bx = 0, by = 0;  // current endpoints, m
-  double kn = 6.0e12, ks = 6.0e12;        // wall stiffness, N/m
-  double mu = 0.0;                        // friction coefficient
-  int group = -1;
-  int label = 0;  // the user's wall number (the paper's 1..5)
 };
 
 // Headline diagnostics of the current state (PFC conventions, MODEL.md section 5).
@@ -94,6 +85,8 @@ class World {
   std::size_t add_ball(double x, double y, double r, const BallMaterial& mat, int tag = 0,
                        long id = -1);
   std::size_t add_wall(const Wall& w);  // throws std::invalid_argument for a zero length
+  // Replaces wall k (its contact history is dropped at the next list build, as for a new wall).
+  void set_wall(std::size_t k, const Wall& w);
   // Removes every ball with remove[i] != 0; contact history of the remaining ones is kept.
   void remove_balls(const std::vector<char>& remove);
   void set_group_velocity(int group, double vx, double vy);
@@ -172,6 +165,7 @@ class World {
   long rebuild_count() const { return rebuilds_; }
 
  private:
+  void add_group_of(const Wall& w);
   void ensure_lists();
   void rebuild_lists();
   void reset_cross_outputs();
