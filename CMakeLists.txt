@@ -26,6 +26,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(ZLIB REQUIRED)
+find_package(fmt REQUIRED)  # libfmt-dev: number formatting
 
 # Flags shared by every project target (not by third-party code).
 add_library(scarp_flags INTERFACE)
@@ -64,7 +65,7 @@ endfunction()
 scarp_module(engine DEPS OpenMP::OpenMP_CXX)
 scarp_module(io DEPS scarp_engine ZLIB::ZLIB)
 scarp_module(config DEPS scarp_engine tomlplusplus::tomlplusplus)
-scarp_module(analysis DEPS scarp_engine)
+scarp_module(analysis DEPS scarp_engine fmt::fmt)
 scarp_module(output DEPS scarp_analysis scarp_io PkgConfig::CAIRO)
 scarp_module(experiment DEPS scarp_engine scarp_io scarp_config scarp_analysis scarp_output)
 target_compile_definitions(scarp_experiment PUBLIC SCARP_VERSION="${PROJECT_VERSION}")

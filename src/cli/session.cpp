@@ -3,10 +3,12 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
 
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
+#include "experiment/analyze.h"
 #include "io/output_dir.h"
 
 namespace scarp::cli {
@@ -17,6 +19,8 @@ void add_common_options(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--threads", o.threads, "OpenMP threads (overrides threads; 0 = all cores)");
   cmd->add_flag("--force", o.force, "reuse a folder that holds another experiment's results");
   cmd->add_flag("--quiet", o.quiet, "no progress line");
+  cmd->add_flag("--strict-geometry", o.strict_geometry,
+                "refuse a box too short for the fault's analysis windows (else a warning)");
   cmd->add_option("--checkpoint-every", o.checkpoint_every_s,
                   "seconds between checkpoints (overrides output.checkpoint_every_s)");
 }
@@ -27,6 +31,13 @@ Session::Session(const CommonOptions& o, const std::string& command) {
   if (o.threads >= 0) config.threads = o.threads;
   if (o.checkpoint_every_s >= 0) config.output.checkpoint_every_s = o.checkpoint_every_s;
   validate_experiment(config, o.experiment);
+  // a box too short for the dip: said before any work (the bed alone can take many minutes)
+  const std::string short_box = box_shortfall(config);
+  if (!short_box.empty() && o.strict_geometry)
+    throw InputError(o.experiment + ": " + short_box + " (--strict-geometry)");
+  if (!short_box.empty())
+    std::fprintf(stderr, "scarp: warning: %s: %s (--strict-geometry makes this an error)\n",
+                 o.experiment.c_str(), short_box.c_str());
   if (config.threads == 0) config.threads = omp_get_max_threads();
   const std::string toml = dump_experiment(config);
   const std::string fp = fingerprint(config);
@@ -40,6 +51,7 @@ Session::Session(const CommonOptions& o, const std::string& command) {
   info.threads = config.threads;
   info.resumed = mode == OutputDirMode::resume;
   log = std::make_unique<RunLog>(config.output.dir, info);
+  if (!short_box.empty()) log->event(command, "warning: " + short_box);
   Progress::Options po;
   po.mode = o.quiet ? Progress::Mode::quiet : Progress::Mode::automatic;
   progress = std::make_unique<Progress>(po);

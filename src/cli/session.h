@@ -23,6 +23,7 @@ struct CommonOptions {
   int threads = -1;         // overrides threads
   bool force = false;       // take over a folder holding another experiment's results
   bool quiet = false;
+  bool strict_geometry = false;  // a box too short for the fault's analysis windows is an error
   double checkpoint_every_s = -1;  // overrides output.checkpoint_every_s
 };
 

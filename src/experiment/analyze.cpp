@@ -8,6 +8,8 @@
 #include <map>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "analysis/markers.h"
 #include "analysis/strain.h"
 #include "analysis/surface.h"
@@ -129,16 +131,47 @@ ExperimentConfig config_for_run(const std::string& run_dir) {
   return c;
 }
 
+analysis::FaultGeometry fault_geometry(const ExperimentConfig& c) {
+  analysis::FaultGeometry g;
+  g.height_m = c.specimen.height_m;
+  g.dip_deg = c.fault.dip_deg;
+  g.normal = c.fault.sense == "normal";
+  g.throw_m = c.fault.throw_m;
+  g.box_left_m = c.specimen.box_left_m;
+  g.box_right_m = c.specimen.box_right_m;
+  return g;
+}
+
+std::string box_shortfall(const ExperimentConfig& c) {
+  const analysis::FaultGeometry g = fault_geometry(c);
+  const analysis::BoxNeed need = analysis::box_needed(g);
+  std::string s;
+  if (c.specimen.box_right_m < need.box_right_m - 1e-12)
+    s = fmt::format("specimen.box_right_m = {:.3f} leaves no far-field window beyond this fault's "
+                    "emergence (suggested: box_right_m = {:.3f})",
+                    c.specimen.box_right_m, need.box_right_m);
+  if (c.specimen.box_left_m > need.box_left_m + 1e-12)
+    s += fmt::format("{}specimen.box_left_m = {:.3f} leaves no plateau window on the hanging wall "
+                     "(suggested: box_left_m = {:.3f})",
+                     s.empty() ? "" : "; ", c.specimen.box_left_m, need.box_left_m);
+  if (s.empty()) return s;
+  return fmt::format("the box is too short for fault.dip_deg = {:g}, fault.sense = {}: {}; the "
+                     "surface metrics would be reported as not measured",
+                     c.fault.dip_deg, c.fault.sense, s);
+}
+
 AnalysisWindows analysis_windows(const ExperimentConfig& c, double dmax) {
   AnalysisWindows w;
   const double H = c.specimen.height_m;
   const double L = c.specimen.box_left_m, R = c.specimen.box_right_m;
   const double h = 3.36 * dmax;
   w.metrics.smoothing_half_width_m = h;
-  w.metrics.plateau_x_min_m = L + 0.1 * H;
-  w.metrics.plateau_x_max_m = std::max(L + 0.2 * H, -0.45 * H);
-  w.metrics.far_field_x_min_m = std::min(2.0 * H, 0.5 * R);
-  w.metrics.far_field_x_max_m = std::max(w.metrics.far_field_x_min_m + 0.1 * H, R - 0.25 * H);
+  w.geometry = fault_geometry(c);
+  w.placed = analysis::place_windows(w.geometry);
+  w.metrics.plateau_x_min_m = w.placed.plateau.x_min_m;
+  w.metrics.plateau_x_max_m = w.placed.plateau.x_max_m;
+  w.metrics.far_field_x_min_m = w.placed.far_field.x_min_m;
+  w.metrics.far_field_x_max_m = w.placed.far_field.x_max_m;
   double ux = 0, uy = 0;
   block_direction(c.fault.dip_deg, c.fault.sense, ux, uy);
   const double slip = c.fault.throw_m / std::fabs(uy);
@@ -184,6 +217,19 @@ Json metrics_json(const analysis::SurfaceMetrics& m, double N) {
   set_length(j, "slope_zone_end_x", m.slope_zone_end_x_m, N);
   set_length(j, "equivalent_width", m.equivalent_width_m, N);
   return j;
+}
+
+// far_field_reached, plateau_reached, the windows' levels and, where a window was not reached,
+// not_measured: the reason (the metrics beside it are null).
+void windows_json(Json& j, const analysis::Windows& w, const std::string& reason, double N) {
+  j.set("far_field_reached", w.far_field.reached);
+  j.set("plateau_reached", w.plateau.reached);
+  set_length(j, "far_field_level", w.far_field.level_m, N);
+  set_length(j, "plateau_level", w.plateau.level_m, N);
+  if (reason.empty())
+    j.set("not_measured", Json());
+  else
+    j.set("not_measured", reason);
 }
 
 std::vector<double> mm(const std::vector<double>& v) {
@@ -524,15 +570,29 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   double ddx = 0, ddy = 0;
   w1.group_displacement(kBlockGroup, ddx, ddy);
   a.final_throw_m = std::fabs(ddy);
-  for (const auto& dy : a.profiles.dy_m)
-    a.metrics.push_back(analysis::surface_metrics(a.profiles.x_m, dy, win.metrics));
-  if (!a.metrics.empty()) a.final_metrics = a.metrics.back();
-  if (!a.profiles.dy_m.empty()) {
+  // every capture's metrics, kept only where the profile reached both windows
+  for (std::size_t k = 0; k < a.profiles.dy_m.size(); ++k) {
+    const auto& dy = a.profiles.dy_m[k];
+    a.checked.push_back(analysis::check_windows(win.placed, win.geometry, a.profiles.x_m, dy,
+                                                a.profiles.throw_m[k],
+                                                win.metrics.smoothing_half_width_m, dmax));
+    a.metrics.push_back(analysis::only_measured(
+        analysis::surface_metrics(a.profiles.x_m, dy, win.metrics), a.checked.back()));
+  }
+  if (!a.metrics.empty()) {
+    a.final_metrics = a.metrics.back();
+    a.final_windows = a.checked.back();
+    a.not_measured = analysis::box_advice(win.geometry, a.final_windows);
+  }
+  if (!a.profiles.dy_m.empty() && a.not_measured.empty()) {
     a.outcrop = analysis::rupture_outcrop_throw(a.profiles.throw_m, a.profiles.x_m,
                                                 a.profiles.dy_m, win.outcrop);
     a.slope_outcrop_throw_m = analysis::first_throw_slope_exceeds(
         a.profiles.throw_m, a.profiles.x_m, a.profiles.dy_m, 30.0, win.metrics);
   }
+  if (!a.not_measured.empty() && ctx)
+    ctx->event("analyze", fs::path(dir).filename().string() + ": surface metrics not measured: " +
+                              a.not_measured);
 
   // ----- marker layers, distortion zone -----
   const Matched m = match_states(w0, w1);
@@ -635,10 +695,15 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   set_length(j, "height", a.height_m, N);
   set_length(j, "final_throw", a.final_throw_m, N);
   j.set("final_throw_ratio_percent", 100.0 * a.final_throw_m / a.height_m);
-  j.set("surface", metrics_json(a.final_metrics, N));
+  {
+    Json su = metrics_json(a.final_metrics, N);
+    windows_json(su, a.final_windows, a.not_measured, N);
+    j.set("surface", std::move(su));
+  }
   Json by = Json::array();
   for (std::size_t k = 0; k < a.metrics.size(); ++k) {
     Json e = metrics_json(a.metrics[k], N);
+    windows_json(e, a.checked[k], analysis::box_advice(win.geometry, a.checked[k]), N);
     set_length(e, "throw", a.profiles.throw_m[k], N);
     by.push(std::move(e));
   }
@@ -651,7 +716,10 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   j.set("horizontal_strain", std::move(hs));
   j.set("distortion_zone", zone_json(a));
   Json oc = Json::object();
-  oc.set("reached", a.outcrop.reached);
+  if (a.not_measured.empty())
+    oc.set("reached", a.outcrop.reached);
+  else
+    oc.set("reached", Json()), oc.set("not_measured", a.not_measured);
   set_length(oc, "throw", a.outcrop.throw_m, N);
   oc.set("throw_ratio_percent", 100.0 * a.outcrop.throw_m / a.height_m);
   {

@@ -23,6 +23,7 @@
 
 #include "analysis/distortion_zone.h"
 #include "analysis/surface_metrics.h"
+#include "analysis/windows.h"
 #include "config/experiment.h"
 #include "experiment/stage.h"
 
@@ -48,6 +49,8 @@ struct ProfileSet {
 ProfileSet read_profiles(const std::string& run_dir);
 
 struct AnalysisWindows {
+  analysis::FaultGeometry geometry;  // what the plateau and far-field windows are placed from
+  analysis::Windows placed;          // ... and where (analysis/windows.h)
   analysis::SurfaceMetricsOptions metrics;
   analysis::HingeOptions hinges;
   analysis::OutcropOptions outcrop;
@@ -55,6 +58,12 @@ struct AnalysisWindows {
   double strain_cutoff_m = 0.006;
 };
 AnalysisWindows analysis_windows(const ExperimentConfig& c, double max_diameter_m);
+analysis::FaultGeometry fault_geometry(const ExperimentConfig& c);
+
+// Before running: whether the box leaves room for the analysis windows of this dip, sense,
+// height and throw (analysis/windows.h); "" when it does, else one line naming the keys and the
+// values that would do.
+std::string box_shortfall(const ExperimentConfig& c);
 
 struct MeasuredComparison {
   double throw_m = 0;
@@ -89,8 +98,11 @@ struct RunAnalysis {
   AnalysisWindows windows;
   ProfileSet profiles;
   std::vector<double> reaction_throw_m, reaction_fx, reaction_fy;
-  std::vector<analysis::SurfaceMetrics> metrics;  // one per capture
+  std::vector<analysis::SurfaceMetrics> metrics;  // one per capture (NaN where not measured)
+  std::vector<analysis::Windows> checked;         // the windows checked on each capture
   analysis::SurfaceMetrics final_metrics;
+  analysis::Windows final_windows;
+  std::string not_measured;  // why the final surface metrics are missing ("" when measured)
   analysis::OutcropResult outcrop;
   double slope_outcrop_throw_m = analysis::kNaN;  // first throw with a surface slope > 30 deg
   std::vector<analysis::LayerHinges> hinges;
