@@ -74,15 +74,17 @@ Windows check_windows(const Windows& placed, const FaultGeometry& g, Values x, V
                                win.x_min_m * 1e3, win.x_max_m * 1e3);
       return;
     }
-    const auto [lo, hi] = std::minmax_element(in.begin(), in.end());
-    win.range_m = *hi - *lo;
     win.level_m = median(in);
-    if (!(win.range_m <= tol) || !(std::fabs(win.level_m - expected) <= tol)) {
+    const std::size_t half = in.size() / 2;
+    win.trend_m = in.size() < 2 ? 0.0
+                                : median(Values(in).subspan(in.size() - half)) -
+                                      median(Values(in).first(half));
+    if (!(std::fabs(win.trend_m) <= tol) || !(std::fabs(win.level_m - expected) <= tol)) {
       win.reason = fmt::format(
           "the {} is not flat at its level in x = {:.1f} to {:.1f} mm: median {:.2f} mm "
-          "(expected {:.2f} +- {:.2f}), range {:.2f} mm",
+          "(expected {:.2f} +- {:.2f}), trend across it {:.2f} mm",
           name, win.x_min_m * 1e3, win.x_max_m * 1e3, win.level_m * 1e3, expected * 1e3,
-          tol * 1e3, win.range_m * 1e3);
+          tol * 1e3, win.trend_m * 1e3);
       return;
     }
     win.reached = true;

@@ -25,10 +25,13 @@
 //   * a window shorter than kMinWindow H does not fit: the box is too short for this geometry.
 // Check [decision], on the profile dy(x) (the surface change since faulting began) smoothed as
 // the metrics smooth it, with tol = max(kLevelFraction x throw, kLevelDiameters x dmax) (the
-// grain-scale bumps of the surface are about 0.2 of the largest disk):
-//   * reached: the window fits, holds samples, its smoothed profile is flat (max - min <= tol)
-//     and its median is where it should be: within tol of 0 for the far field, of +throw for a
-//     reverse plateau and of -throw for a normal one.
+// raw profile's grain-scale bumps reach half the largest diameter: +-3 mm with the default
+// example's 6 mm disks, and a window is only two or three smoothing widths long):
+//   * reached: the window fits, holds samples, its smoothed profile is flat (the medians of its
+//     two halves differ by at most tol: a trend across the window, not the grain-scale bumps,
+//     which reach half a disk diameter on the raw profile) and its median is where it should
+//     be: within tol of 0 for the far field, of +throw for a reverse plateau and of -throw for
+//     a normal one.
 #pragma once
 
 #include <string>
@@ -47,7 +50,7 @@ inline constexpr double kNormalWallClearance = 0.6;    // x H from wall 4 (norma
 inline constexpr double kNormalHangingWallEdge = 0.5;  // x H (normal)
 inline constexpr double kMinWindow = 0.1;         // x H: the shortest window
 inline constexpr double kLevelFraction = 0.05;    // of the throw
-inline constexpr double kLevelDiameters = 0.2;    // of the largest disk diameter
+inline constexpr double kLevelDiameters = 0.5;    // of the largest disk diameter
 
 struct FaultGeometry {
   double height_m = 0.2;
@@ -65,7 +68,7 @@ struct Window {
   bool fits = false;       // at least kMinWindow H long inside the box
   bool reached = false;    // fits, and the profile is flat at the expected level there
   double level_m = kNaN;   // median of the smoothed profile in the window
-  double range_m = kNaN;   // max - min of the smoothed profile in the window
+  double trend_m = kNaN;   // median of its right half minus median of its left half
   std::string reason;      // why not reached (empty when reached)
 };
 

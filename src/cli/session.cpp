@@ -31,8 +31,10 @@ Session::Session(const CommonOptions& o, const std::string& command) {
   if (o.threads >= 0) config.threads = o.threads;
   if (o.checkpoint_every_s >= 0) config.output.checkpoint_every_s = o.checkpoint_every_s;
   validate_experiment(config, o.experiment);
-  // a box too short for the dip: said before any work (the bed alone can take many minutes)
-  const std::string short_box = box_shortfall(config);
+  // a box too short for the dip: said before any work (the bed alone can take many minutes),
+  // by the commands that make the bed or fault it
+  const bool faults = command == "generate" || command == "fault" || command == "run";
+  const std::string short_box = faults ? box_shortfall(config) : std::string();
   if (!short_box.empty() && o.strict_geometry)
     throw InputError(o.experiment + ": " + short_box + " (--strict-geometry)");
   if (!short_box.empty())

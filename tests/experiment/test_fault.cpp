@@ -236,6 +236,60 @@ TEST(FaultStage, NormalSenseMovesTheBlockDown) {
   EXPECT_LT(hy, -0.5 * 0.002);
 }
 
+// Both senses to a throw of a quarter of the bed at 80 g: every disk stays in the sand's
+// region (above walls 1 and 2, on its side of the fault face; container.h), and the block moved
+// exactly along the fault.  Before the container was sealed, a normal block opened the
+// footwall's face below the tip and the footwall's disks fell through it.
+TEST(FaultStage, EitherSenseToAQuarterOfTheBedAt80gKeepsEveryDiskInside) {
+  for (const char* sense : {"reverse", "normal"}) {
+    SCOPED_TRACE(sense);
+    TempDir t(std::string("fault_quarter_") + sense);
+    ExperimentConfig c = tiny_config(t.str());
+    c.fault.sense = sense;
+    c.fault.throw_m = 0.25 * c.specimen.height_m;  // 6 mm
+    c.fault.profile_every_m = 0.003;
+    c.fault.snapshot_throws_m = {};
+    const std::string dir = t.str() + "/fault-80g";
+    const FaultResult r = fault_tiny(c, 80.0, dir);
+    const World w1 = load_specimen(dir + "/specimen.scarp");
+    const double b = 60.0 * std::numbers::pi / 180.0, s = std::string(sense) == "normal" ? -1 : 1;
+    double dx = 0, dy = 0;
+    w1.group_displacement(kBlockGroup, dx, dy);
+    const double step_motion = 1e-6;
+    EXPECT_GE(std::fabs(dy), c.fault.throw_m);
+    EXPECT_LT(std::fabs(dy), c.fault.throw_m + step_motion);
+    EXPECT_NEAR(dx / dy, 1.0 / std::tan(b), 1e-9);  // along the fault, exactly
+    EXPECT_EQ(s * dy > 0, true);
+    // the walls where the block put them: wall 1's end (the block's corner) on the fault
+    // plane, and, normal, wall 5 from that corner to the tip
+    for (const Wall& wl : w1.walls()) {
+      if (wl.label == 1) {
+        EXPECT_NEAR(wl.bx, dx, 1e-12);
+        EXPECT_NEAR(wl.by, dy, 1e-12);
+      }
+      if (wl.label == 5 && s < 0) {
+        EXPECT_NEAR(wl.ax, dx, 1e-12);
+        EXPECT_NEAR(wl.ay, dy, 1e-12);
+        EXPECT_EQ(wl.bx, 0.0);
+        EXPECT_EQ(wl.by, 0.0);
+      }
+    }
+    // every disk centre in the sand's region: above the base on its side of the fault
+    const double nx = -std::sin(b), ny = std::cos(b);  // the fault plane's normal, up-left
+    long outside = 0;
+    for (std::size_t i = 0; i < w1.size(); ++i) {
+      const double x = w1.x()[i], y = w1.y()[i];
+      const double side = nx * (x - dx) + ny * (y - dy);  // > 0: the hanging wall's side
+      const bool hanging = side > 0;
+      const bool above = hanging ? y > dy : y > 0.0;
+      const bool in_box = x > c.specimen.box_left_m + dx && x < c.specimen.box_right_m;
+      outside += !(above && in_box);
+    }
+    EXPECT_EQ(outside, 0);
+    EXPECT_EQ(static_cast<long>(w1.size()), r.disks);
+  }
+}
+
 namespace {
 
 struct Killed : std::runtime_error {
