@@ -14,5 +14,6 @@ void register_calibrate(CLI::App& app);
 void register_fault(CLI::App& app);
 void register_analyze(CLI::App& app);
 void register_run(CLI::App& app);
+void register_sweep(CLI::App& app);
 
 }  // namespace scarp::cli

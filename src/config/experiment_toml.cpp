@@ -1,21 +1,6 @@
 #include "config/experiment_toml.h"
 
-// With AddressSanitizer (the sanitize and fuzz presets) toml++ is compiled into this file from
-// its headers instead of calling the prebuilt shared library, so the sanitizers and the
-// fuzzer's coverage see the parser too.  Same headers, same behaviour.
-#if defined(__SANITIZE_ADDRESS__)
-#define SCARP_TOML_INLINE 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SCARP_TOML_INLINE 1
-#endif
-#endif
-#ifdef SCARP_TOML_INLINE
-#undef TOML_HEADER_ONLY
-#define TOML_HEADER_ONLY 1
-#undef TOML_SHARED_LIB
-#endif
-#include <toml++/toml.h>
+#include "config/toml_parser.h"  // toml++ (inline under the sanitizers)
 
 #include <algorithm>
 #include <cerrno>
@@ -978,5 +963,96 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
   return fnv1a_hex(std::string("scarp-stage-fingerprint-v1 ") + name + "\n" +
                    dump_impl(config, keep));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Experiment keys set from outside an experiment file (a sweep file, config/sweep.h)
+
+namespace {
+
+// The nearest dotted key by the suggestion rule of KeyIndex::suggest (edit distance within
+// max(2, a third of the key's length)); empty when none is near.
+std::string nearest_dotted_key(std::string_view dotted) {
+  std::string best;
+  std::size_t bd = 1000;
+  for (const auto& [t, k] : key_index().keys) {
+    const std::string full = t.empty() ? k : t + "." + k;
+    const std::size_t d = edit_distance(dotted, full);
+    if (d < bd) bd = d, best = full;
+  }
+  const std::size_t tol = std::max<std::size_t>(2, std::min(dotted.size(), best.size()) / 3);
+  return bd <= tol ? best : std::string();
+}
+
+std::pair<std::string, std::string> split_dotted(std::string_view dotted) {
+  const std::size_t dot = dotted.find('.');
+  if (dot == std::string_view::npos) return {"", std::string(dotted)};
+  return {std::string(dotted.substr(0, dot)), std::string(dotted.substr(dot + 1))};
+}
+
+}  // namespace
+
+bool is_experiment_key(std::string_view dotted_key) {
+  const auto [table, key] = split_dotted(dotted_key);
+  for (const auto& [t, k] : key_index().keys)
+    if (t == table && k == key) return true;
+  return false;
+}
+
+std::string suggest_experiment_key(std::string_view dotted_key) {
+  const std::string near = nearest_dotted_key(dotted_key);
+  if (!near.empty()) return "(did you mean '" + near + "'?)";
+  const auto [table, key] = split_dotted(dotted_key);
+  const KeyIndex& idx = key_index();
+  if (table.empty() || idx.is_table(table)) return idx.suggest(table, key);
+  std::string tables;
+  for (const char* t : kTables) tables += (tables.empty() ? "" : ", ") + std::string(t);
+  return "(no table " + quote(table) + "; the tables are " + tables + ")";
+}
+
+void set_experiment_key(ExperimentConfig& config, std::string_view dotted_key,
+                        std::string_view value_toml, const std::string& where) {
+  if (!is_experiment_key(dotted_key))
+    throw InputError(where + ": unknown experiment key " + quote(dotted_key) + " " +
+                     suggest_experiment_key(dotted_key));
+  toml::table doc = config_detail::parse_document("v = " + std::string(value_toml), where);
+  const toml::node* parsed = doc.get("v");
+  if (!parsed) throw InputError(where + ": no value for " + quote(dotted_key));
+  toml::table holder;
+  holder.insert("v", *parsed);  // a copy without source positions: messages name `where` only
+  const toml::node& n = *holder.get("v");
+  Ctx ctx;
+  ctx.name = where;
+  Reader reader{ctx};
+  const auto [table, key] = split_dotted(dotted_key);
+  for_each_field(config, [&](const char* t, const char* k, auto& field, const Rule& rule) {
+    if (table == t && key == k) reader.read(n, std::string(dotted_key), key, field, rule);
+  });
+  if (!ctx.errors.empty()) ctx.raise();
+}
+
+namespace config_detail {
+
+toml::table parse_document(std::string_view text, const std::string& name) {
+  Ctx ctx;
+  ctx.name = name;
+  if (const Pos p = first_stand_in(text); p.line) {
+    ctx.error(p, "a character from U+F0000 to U+F0BCA (Supplementary Private Use Area) is not "
+                 "allowed in a scarp TOML file");
+    ctx.raise();
+  }
+  try {
+    return toml::parse(to_toml_text(text), name);
+  } catch (const toml::parse_error& e) {
+    std::string d = from_toml_text(e.description());
+    for (char& ch : d)
+      if (ch == '\n' || ch == '\r') ch = ' ';
+    ctx.error(pos_of(e.source()), "TOML syntax error: " + d);
+    ctx.raise();
+  }
+}
+
+std::string text_back(std::string_view s) { return from_toml_text(s); }
+
+}  // namespace config_detail
 
 }  // namespace scarp

@@ -47,4 +47,17 @@ std::string fingerprint(const ExperimentConfig& config);
 enum class Stage { Generate, Consolidate, Fault };
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage);
 
+// Experiment keys set from outside an experiment file (a sweep file, config/sweep.h).  A dotted
+// key is a key of docs/experiment-file.md with its table ("fault.dip_deg"; "name" at the top).
+bool is_experiment_key(std::string_view dotted_key);
+// The nearest valid key from the same key table as the file's unknown-key messages:
+// "(did you mean 'fault.dip_deg'?)", or the list of valid keys.
+std::string suggest_experiment_key(std::string_view dotted_key);
+// Sets one key of `config` from the TOML text of a value ("45", "[1, 40, 80]", "\"normal\"")
+// with the experiment file's type rules (ranges and consistency: validate_experiment).  An
+// unknown key (with the nearest one suggested) or a value of the wrong type is an InputError
+// of one line starting with `where` (e.g. "sweep.toml:7:19").
+void set_experiment_key(ExperimentConfig& config, std::string_view dotted_key,
+                        std::string_view value_toml, const std::string& where);
+
 }  // namespace scarp

@@ -1,0 +1,111 @@
+#include "analysis/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace scarp::analysis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The continued fraction of the incomplete beta function (modified Lentz's method).
+double beta_continued_fraction(double a, double b, double x) {
+  constexpr double tiny = 1e-300, eps = 1e-16;
+  double c = 1, d = 1 - (a + b) * x / (a + 1);
+  if (std::fabs(d) < tiny) d = tiny;
+  d = 1 / d;
+  double h = d;
+  for (int m = 1; m <= 10000; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((a + m2 - 1) * (a + m2));
+    d = 1 + aa * d;
+    if (std::fabs(d) < tiny) d = tiny;
+    c = 1 + aa / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    d = 1 / d;
+    h *= d * c;
+    aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1));
+    d = 1 + aa * d;
+    if (std::fabs(d) < tiny) d = tiny;
+    c = 1 + aa / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1) < eps) break;
+  }
+  return h;
+}
+
+// I_x(a, b), the regularized incomplete beta function, x in [0, 1].
+double incomplete_beta(double a, double b, double x) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  const double front =
+      std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
+               b * std::log1p(-x));
+  if (x < (a + 1) / (a + b + 2)) return front * beta_continued_fraction(a, b, x) / a;
+  return 1 - front * beta_continued_fraction(b, a, 1 - x) / b;
+}
+
+}  // namespace
+
+double student_t_cdf(double t, double dof) {
+  if (!(dof >= 1) || !std::isfinite(dof) || std::isnan(t))
+    throw std::invalid_argument("student_t_cdf: needs dof >= 1 and a number t");
+  if (std::isinf(t)) return t > 0 ? 1.0 : 0.0;
+  const double tail = 0.5 * incomplete_beta(dof / 2, 0.5, dof / (dof + t * t));  // P(T > |t|)
+  return t >= 0 ? 1 - tail : tail;
+}
+
+double student_t_quantile(double p, double dof) {
+  if (!(p > 0 && p < 1) || !(dof >= 1) || !std::isfinite(dof))
+    throw std::invalid_argument("student_t_quantile: needs p in (0, 1) and dof >= 1");
+  if (p < 0.5) return -student_t_quantile(1 - p, dof);
+  if (p == 0.5) return 0;
+  double lo = 0, hi = 1;
+  while (student_t_cdf(hi, dof) < p) {
+    lo = hi;
+    hi *= 2;
+    if (hi > 1e300) return std::numeric_limits<double>::infinity();
+  }
+  for (int i = 0; i < 2000 && hi - lo > 1e-15 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (student_t_cdf(mid, dof) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+SampleStats sample_stats(std::span<const double> v) {
+  SampleStats s;
+  s.n = v.size();
+  if (v.empty()) {
+    s.mean = s.sd = s.min = s.max = s.ci95_low = s.ci95_high = kNaN;
+    s.no_interval = "no member has this value";
+    return s;
+  }
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / static_cast<double>(s.n);
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  if (s.n < 2) {
+    s.sd = s.ci95_low = s.ci95_high = kNaN;
+    s.no_interval = "one member only: no standard deviation or interval (n - 1 = 0)";
+    return s;
+  }
+  double ss = 0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(ss / static_cast<double>(s.n - 1));
+  const double half = student_t_quantile(0.975, static_cast<double>(s.n - 1)) * s.sd /
+                      std::sqrt(static_cast<double>(s.n));
+  s.ci95_low = s.mean - half;
+  s.ci95_high = s.mean + half;
+  return s;
+}
+
+}  // namespace scarp::analysis
