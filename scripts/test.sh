@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command (README, CI): installs what is missing, then
-#   1. release build + unit tests (ctest --preset release);
+#   1. release build + unit tests (ctest --preset release), then a tiny sweep on a real
+#      single-node Slurm (tests/slurm/run_slurm_sweep.sh; installs slurm-wlm and munge);
 #   2. sanitize build (ASan + UBSan, GCC) + the same tests;
 #   3. fuzz build (clang + libFuzzer) + every fuzz target for a fixed number of inputs from a
 #      fixed seed on a copy of its seed corpus (fuzz/corpus/<target>/), failing on any crash or
@@ -52,6 +53,11 @@ stage "release tests"
 log=$(mktemp)
 ctest --preset release -j"$jobs" 2>&1 | tee "$log"
 summary+=("release $(count_tests "$log") tests;")
+
+# 1b. a tiny sweep on a real single-node Slurm (installs slurm-wlm and munge when missing)
+stage "slurm sweep"
+tests/slurm/run_slurm_sweep.sh build/release/scarp
+summary+=("slurm sweep;")
 
 # 2. sanitizers
 if [ "${SCARP_SKIP_SANITIZE:-0}" != 1 ]; then
