@@ -69,6 +69,10 @@ std::string folder_name(const std::vector<SweepAxis>& axes, const std::vector<st
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '=' || c == '+' ||
           c == '-' || c == '_'))
       c = '-';
+  std::string t;  // no runs of '-'
+  for (char c : s)
+    if (!(c == '-' && !t.empty() && t.back() == '-')) t += c;
+  s = t;
   if (s.size() > 100) s = s.substr(0, 80) + "-" + fp;
   return s;
 }
@@ -220,6 +224,19 @@ SweepConfig load_sweep(const std::string& path, const std::string& out_override)
     const toml::table* t = v->as_table();
     if (!t) L.fail(v->source(), "'vary' must be a table: [vary] with \"table.key\" = [values]");
     L.collect(*t, "", s.axes, arrays);
+    // in the file's order (toml++ iterates a table by key)
+    std::vector<std::size_t> order(s.axes.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto pos = [&](std::size_t i) {
+      const auto& b = arrays[i]->source().begin;
+      return std::pair(b.line, b.column);
+    };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pos(a) < pos(b); });
+    std::vector<SweepAxis> axes;
+    std::vector<const toml::array*> arr;
+    for (std::size_t i : order) axes.push_back(std::move(s.axes[i])), arr.push_back(arrays[i]);
+    s.axes = std::move(axes);
+    arrays = std::move(arr);
   }
 
   // the combinations

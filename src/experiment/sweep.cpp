@@ -319,8 +319,13 @@ std::size_t run_sweep_local(const SweepPlan& p, const SweepOptions& o) {
   Progress progress(po);
   progress.begin("sweep", 0, 0);
   std::vector<std::string> notes;
+  // failures are reported even when quiet; the rest only with the progress display
   const auto note = [&](const std::string& s) {
-    progress.note(s);
+    if (progress.mode() == Progress::Mode::quiet && s.find(" failed") != std::string::npos) {
+      std::fputs((s + (s.back() == '\n' ? "" : "\n")).c_str(), stderr);
+    } else {
+      progress.note(s);
+    }
     notes.push_back(s);
   };
   if (skipped) note("sweep: " + std::to_string(skipped) + " of " + std::to_string(M) +
@@ -419,7 +424,7 @@ std::size_t run_sweep_local(const SweepPlan& p, const SweepOptions& o) {
             write_file_atomic(member_dir(p, m) + "/sweep.failed",
                               "its bed failed: " + bed_log(p, r.index) + "\n");
             fail_member(m, "sweep: member " + p.sweep.members[m].name +
-                               " not run: its bed failed (" + bed_log(p, r.index) + ")");
+                               " failed: not run, its bed failed (" + bed_log(p, r.index) + ")");
           }
       } else if (!bed_left[r.index].empty()) {
         start_bed_step(r.index);

@@ -1,0 +1,148 @@
+// The sweep file (config/sweep.h): expansion order and seeds, zipped lists, and every bad file
+// refused in one line naming the file and the key, before anything runs; the two examples load.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "config/sweep.h"
+#include "engine/errors.h"
+
+using namespace scarp;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Dir {
+  fs::path path = fs::temp_directory_path() / ("scarp_sweep_file_" + std::to_string(::getpid()));
+  Dir() {
+    fs::create_directories(path);
+    std::ofstream(path / "base.toml") << "name = \"b\"\n[specimen]\nseed = 7\n[fault]\ng_levels = [80]\n"
+                                   "snapshot_throws_m = []\nprofile_every_m = 0.001\n";
+  }
+  ~Dir() { fs::remove_all(path); }
+  std::string file(const std::string& text) const {
+    const fs::path p = path / "sweep.toml";
+    std::ofstream(p) << text;
+    return p.string();
+  }
+};
+
+// The one-line message of a refused sweep file.
+std::string refused(const Dir& d, const std::string& text) {
+  const std::string f = d.file(text);
+  try {
+    load_sweep(f);
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_EQ(m.rfind(f, 0), 0u) << "names the file: " << m;
+    return m;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return "";
+}
+
+}  // namespace
+
+TEST(SweepFile, GridOrderSeedsAndGroups) {
+  Dir d;
+  const SweepConfig s = load_sweep(d.file("base = \"base.toml\"\nseeds = 2\nout = \"o\"\n[vary]\n"
+                                          "\"fault.dip_deg\" = [45, 60]\nfault.sense = [\"reverse\", \"normal\"]\n"));
+  ASSERT_EQ(s.members.size(), 8u);
+  ASSERT_EQ(s.groups.size(), 4u);
+  EXPECT_EQ(s.out_dir, fs::absolute("o").lexically_normal().string());
+  // the first axis slowest, the seeds fastest; count 2 = the base seed and the next
+  EXPECT_EQ(s.members[0].config.fault.dip_deg, 45);
+  EXPECT_EQ(s.members[0].config.fault.sense, "reverse");
+  EXPECT_EQ(s.members[0].seed, 7u);
+  EXPECT_EQ(s.members[1].seed, 8u);
+  EXPECT_EQ(s.members[1].config.specimen.seed, 8u);
+  EXPECT_EQ(s.members[2].config.fault.sense, "normal");
+  EXPECT_EQ(s.members[4].config.fault.dip_deg, 60);
+  EXPECT_EQ(s.groups[1].label, "fault.dip_deg = 45, fault.sense = \"normal\"");
+  EXPECT_EQ(s.groups[1].members, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(s.members[3].name, "dip_deg=45_sense=-normal-_seed=8");
+  EXPECT_EQ(s.members[3].config.output.dir, s.out_dir + "/members/" + s.members[3].name);
+  EXPECT_EQ(s.members[7].config.fault.g_levels, (std::vector<double>{80}));  // the base's
+}
+
+TEST(SweepFile, ZipAndSeedListAndListValues) {
+  Dir d;
+  const SweepConfig s = load_sweep(
+      d.file("base = \"base.toml\"\ncombine = \"zip\"\nseeds = [3, 11]\n[vary]\n"
+             "\"fault.dip_deg\" = [45, 60, 75]\n\"fault.throw_m\" = [0.01, 0.02, 0.03]\n"
+             "\"fault.g_levels\" = [[1, 40], [80], [40, 80]]\n"));
+  ASSERT_EQ(s.members.size(), 6u);
+  EXPECT_EQ(s.members[2].config.fault.dip_deg, 60);
+  EXPECT_EQ(s.members[2].config.fault.throw_m, 0.02);
+  EXPECT_EQ(s.members[2].config.fault.g_levels, (std::vector<double>{80}));
+  EXPECT_EQ(s.members[4].config.fault.g_levels, (std::vector<double>{40, 80}));
+  EXPECT_EQ(s.members[5].seed, 11u);
+}
+
+TEST(SweepFile, BadFilesAreRefusedInOneLineNamingTheKey) {
+  Dir d;
+  const std::string b = "base = \"base.toml\"\n";
+  std::string m = refused(d, b + "[vary]\n\"fault.dip_degs\" = [45]\n");
+  EXPECT_NE(m.find("unknown experiment key 'fault.dip_degs'"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'fault.dip_deg'?"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\nfalt.dip_deg = [45]\n");
+  EXPECT_NE(m.find("did you mean 'fault.dip_deg'?"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"fault.dip_deg\" = []\n");
+  EXPECT_NE(m.find("'fault.dip_deg' is an empty list"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"fault.dip_deg\" = 45\n");
+  EXPECT_NE(m.find("must be a list"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"fault.dip_deg\" = [45, 95]\n");
+  EXPECT_NE(m.find(":3:24: 'fault.dip_deg' = 95 is out of range"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"fault.dip_deg\" = [45, \"steep\"]\n");
+  EXPECT_NE(m.find("'fault.dip_deg' must be a number"), std::string::npos) << m;
+  // valid alone, invalid together: the member is named
+  m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.002]\n\"fault.profile_every_m\" = [0.003]\n");
+  EXPECT_NE(m.find("member 0 (fault.throw_m = 0.002, fault.profile_every_m = 0.003"), std::string::npos) << m;
+  EXPECT_NE(m.find("'fault.profile_every_m'"), std::string::npos) << m;
+  m = refused(d, b + "combine = \"zip\"\n[vary]\n\"fault.dip_deg\" = [45, 60]\n\"fault.throw_m\" = [0.01]\n");
+  EXPECT_NE(m.find("'fault.throw_m' has 1 values, 'fault.dip_deg' has 2"), std::string::npos) << m;
+  m = refused(d, b + "max_members = 5\nseeds = 2\n[vary]\n\"fault.dip_deg\" = [30, 45, 60]\n");
+  EXPECT_NE(m.find("more than 'max_members' = 5"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"specimen.seed\" = [1, 2]\n");
+  EXPECT_NE(m.find("'specimen.seed' cannot be varied"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"output.dir\" = [\"x\"]\n");
+  EXPECT_NE(m.find("'output.dir' cannot be varied"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"fault.dip_deg\" = [45, 45]\n");
+  EXPECT_NE(m.find("lists 45 twice"), std::string::npos) << m;
+  m = refused(d, b + "sedes = 3\n");
+  EXPECT_NE(m.find("unknown sweep key 'sedes'"), std::string::npos) << m;
+  m = refused(d, b + "seeds = 0\n");
+  EXPECT_NE(m.find("'seeds' = 0"), std::string::npos) << m;
+  m = refused(d, b + "seeds = [1, 1]\n");
+  EXPECT_NE(m.find("'seeds' lists 1 twice"), std::string::npos) << m;
+  m = refused(d, b + "combine = \"cross\"\n");
+  EXPECT_NE(m.find("'combine' must be"), std::string::npos) << m;
+  m = refused(d, "base = \"missing.toml\"\n");
+  EXPECT_NE(m.find("'base' = 'missing.toml': no such file"), std::string::npos) << m;
+  m = refused(d, "seeds = 2\n");
+  EXPECT_NE(m.find("'base' is missing"), std::string::npos) << m;
+  m = refused(d, b + "[vary\n");
+  EXPECT_NE(m.find("TOML syntax error"), std::string::npos) << m;
+}
+
+TEST(SweepFile, TheExamplesLoadAndExpand) {
+  // relative to the examples' folder (the base), so load from the source tree
+  const fs::path ex = fs::path(SCARP_SOURCE_DIR) / "examples";
+  const SweepConfig seeds = load_sweep((ex / "seeds.toml").string(), "/tmp/unused");
+  ASSERT_EQ(seeds.members.size(), 5u);
+  ASSERT_EQ(seeds.groups.size(), 1u);
+  for (const SweepMember& m : seeds.members)
+    EXPECT_EQ(m.config.fault.g_levels, (std::vector<double>{1, 40, 80}));
+  EXPECT_EQ(seeds.members[4].seed, seeds.base.specimen.seed + 4);
+  EXPECT_EQ(seeds.base.specimen.disks_per_layer, 197);  // default.toml's reduced bed
+  const SweepConfig dip = load_sweep((ex / "sweep-dip.toml").string(), "/tmp/unused");
+  ASSERT_EQ(dip.members.size(), 9u);
+  ASSERT_EQ(dip.groups.size(), 3u);
+  EXPECT_EQ(dip.members[0].config.fault.dip_deg, 45);
+  EXPECT_EQ(dip.members[8].config.fault.dip_deg, 75);
+  EXPECT_EQ(dip.members[8].config.fault.g_levels, (std::vector<double>{80}));
+}
