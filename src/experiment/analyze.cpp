@@ -488,13 +488,17 @@ void fig_metrics(const std::string& stem, const RunAnalysis& a) {
   s1.marker = plot::Marker::Square;
   s1.marker_size = 3;
   a0.line(h, start, s0).line(h, end, s1);
-  plot::Style ref = line_style("paper: about -60 mm", plot::Color::gray(0.4), 1.0);
-  ref.dash = plot::Dash::Dashed;
-  a0.hline(-60.0, ref);
+  if (!a.windows.geometry.normal) {  // the paper's (reverse) reference
+    plot::Style ref = line_style("paper: about -60 mm", plot::Color::gray(0.4), 1.0);
+    ref.dash = plot::Dash::Dashed;
+    a0.hline(-60.0, ref);
+  }
   a0.legend(plot::Loc::Best);
   plot::Axes& a1 = fig.axes(1, 0);
   a1.xlabel("throw h (mm)").ylabel("value");
-  plot::Style s2 = line_style("plateau uplift (mm)", plot::cycle_color(2));
+  plot::Style s2 = line_style(std::string("plateau ") +
+                                  (a.windows.geometry.normal ? "subsidence" : "uplift") + " (mm)",
+                              plot::cycle_color(2));
   s2.marker = plot::Marker::Diamond;
   s2.marker_size = 3;
   plot::Style s3 = line_style("max surface slope (°)", plot::cycle_color(3));

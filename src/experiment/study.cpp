@@ -177,15 +177,20 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
                  format_number(c.fault.dip_deg) + "°) through " +
                  format_number(c.specimen.height_m * 1e3) + " mm of sand");
   const StudyAnalysis& S = r.analysis;
+  const bool normal = c.fault.sense == "normal";
+  const std::string plateau_word = normal ? "subsidence plateau (mm, below zero)" : "uplift plateau (mm)";
 
   rep.section("Overview");
   rep.paragraph(
       "A 2D discrete-element reproduction of Chang et al., \"Use of centrifuge experiments and "
       "discrete element analysis to model the reverse fault slip\": a bed of disks is generated "
       "by layered pluviation, brought to each centrifuge acceleration, and faulted by moving the "
-      "hanging-wall block (walls 1, 4, 5) along the fault plane to the vertical throw. Lengths are "
-      "at model scale (mm) unless marked prototype (x N, m). x = 0 at the fault tip, hanging wall "
-      "at x < 0, y up from the base of the sand.");
+      "hanging-wall block " +
+      std::string(normal ? "(walls 1 and 4) down the fault plane (normal slip; wall 5 is the "
+                           "footwall's face it uncovers)"
+                         : "(walls 1, 4, 5) up the fault plane (reverse slip)") +
+      " to the vertical throw. Lengths are at model scale (mm) unless marked prototype (x N, m). "
+      "x = 0 at the fault tip, hanging wall at x < 0, y up from the base of the sand.");
   std::vector<std::pair<std::string, Cell>> kv = {
       {"experiment", c.name},
       {"fault dip (°)", c.fault.dip_deg},
@@ -292,7 +297,9 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
     embed(rep, d + "analysis/bed_layers", "Faulted bed coloured by marker layer", true);
     embed(rep, d + "analysis/bed_shear_strain", "Shear strain since the start of faulting (Falk-Langer)", true);
     embed(rep, d + "analysis/bed_rotation", "Disk rotation since the start of faulting", true);
-    embed(rep, d + "analysis/surface_metrics", "Surface deformation zone and uplift vs throw", false);
+    embed(rep, d + "analysis/surface_metrics",
+          std::string("Surface deformation zone and ") + (normal ? "subsidence" : "uplift") +
+              " vs throw", false);
     embed(rep, d + "analysis/reaction", "Force of the sand on the block vs throw", false);
     const double N = a.g_level;
     Table z;
@@ -306,12 +313,15 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
                  l.centre_x_m * N});
     rep.table(z);
     const analysis::SurfaceMetrics& m = a.final_metrics;
+    if (!a.not_measured.empty())
+      rep.paragraph("Surface metrics not measured at " + g + " g (shown as \u2014): " +
+                    a.not_measured + ".");
     rep.key_values(
         {{"final throw (mm) / prototype (m)", format_number(a.final_throw_m * 1e3) + " / " + format_number(a.final_throw_m * N)},
          {"deformation begins at x (mm)", m.zone_start_x_m * 1e3},
          {"footwall edge of the zone x (mm)", m.zone_end_x_m * 1e3},
          {"surface zone width (mm) / prototype (m)", format_number(m.zone_width_m * 1e3) + " / " + format_number(m.zone_width_m * N)},
-         {"uplift plateau (mm)", m.plateau_uplift_m * 1e3},
+         {plateau_word, m.plateau_uplift_m * 1e3},
          {"scarp at x (mm)", m.scarp_x_m * 1e3},
          {"max surface slope (°)", m.max_slope_deg},
          {"angular distortion", m.angular_distortion},
@@ -348,7 +358,22 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
   }
 
   // ----- against the paper -----
+  auto finish = [&] {
+    rep.section("Configuration");
+    rep.preformatted(dump_experiment(c));
+    rep.footer("scarp " SCARP_VERSION ", fingerprint " + fingerprint(c));
+    const std::string path = root + "/report.html";
+    rep.write(path);
+    return path;
+  };
   rep.section("Against the paper");
+  if (normal) {
+    rep.paragraph(
+        "The paper studied reverse faulting only: its statements (where the uplift begins, the "
+        "rupture curving out over the footwall, the band's trend with g) are not compared with "
+        "a normal fault's results.");
+    return finish();
+  }
   rep.paragraph(
       "The paper's figures are not available; these are the results its text states (MODEL.md "
       "section 9), beside the simulated ones.");
@@ -407,13 +432,7 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
   b.push_back("The paper's disks are 20 times the sand's size, which widens the band; a run with "
               "larger disks (a reduced example) widens it further.");
   rep.bullets(b);
-
-  rep.section("Configuration");
-  rep.preformatted(dump_experiment(c));
-  rep.footer("scarp " SCARP_VERSION ", fingerprint " + fingerprint(c));
-  const std::string path = root + "/report.html";
-  rep.write(path);
-  return path;
+  return finish();
 }
 
 }  // namespace scarp

@@ -1,6 +1,8 @@
 // The sweep file (config/sweep.h): expansion order and seeds, zipped lists, and every bad file
 // refused in one line naming the file and the key, before anything runs; the two examples load.
 #include <gtest/gtest.h>
+
+#include "config/experiment_toml.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -138,7 +140,10 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   for (const SweepMember& m : seeds.members)
     EXPECT_EQ(m.config.fault.g_levels, (std::vector<double>{1, 40, 80}));
   EXPECT_EQ(seeds.members[4].seed, seeds.base.specimen.seed + 4);
-  EXPECT_EQ(seeds.base.specimen.disks_per_layer, 197);  // default.toml's reduced bed
+  // default.toml's reduced bed
+  const ExperimentConfig def = load_experiment((ex / "default.toml").string());
+  EXPECT_EQ(seeds.base.specimen.disks_per_layer, def.specimen.disks_per_layer);
+  EXPECT_EQ(seeds.base.specimen.radii_m, def.specimen.radii_m);
   const SweepConfig dip = load_sweep((ex / "sweep-dip.toml").string(), "/tmp/unused");
   ASSERT_EQ(dip.members.size(), 9u);
   ASSERT_EQ(dip.groups.size(), 3u);

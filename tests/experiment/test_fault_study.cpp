@@ -47,3 +47,39 @@ TEST(FaultStudy, RunsEveryStageThenReusesThem) {
   EXPECT_TRUE(again.faults[0].skipped);
   EXPECT_EQ(again.faults[0].state_hash, r.faults[0].state_hash);
 }
+
+// A normal fault through the same tiny study: the block sinks, the hanging wall's surface
+// subsides, and the report reads it as a subsidence and does not hold it against the paper's
+// reverse-fault statements.
+TEST(FaultStudy, NormalFaultRunsAndReportsASubsidence) {
+  TempDir t("fault_study_normal");
+  ExperimentConfig c = tiny_config(t.str());
+  c.specimen.layers = 3;
+  c.specimen.disks_per_layer = 120;
+  c.consolidation.g_levels = {1, 4};
+  c.fault.g_levels = {4};
+  c.fault.sense = "normal";
+  c.fault.throw_m = 0.004;
+  c.fault.snapshot_throws_m = {};
+  c.output.figures = true;
+  StageContext base;
+  base.dir = t.str();
+  base.checkpoint_every_s = 1e9;
+  const StudyResult r = run_study(c, base);
+  ASSERT_EQ(r.faults.size(), 1u);
+  EXPECT_NEAR(r.faults[0].block_dy_m, -0.004, 1e-6);
+  EXPECT_LT(r.faults[0].block_dx_m, 0.0);
+  ASSERT_EQ(r.analysis.runs.size(), 1u);
+  const RunAnalysis& a = r.analysis.runs[0];
+  EXPECT_TRUE(a.windows.geometry.normal);
+  // the hanging wall's surface went down by about the throw
+  EXPECT_LT(a.final_windows.plateau.level_m, -0.5 * 0.004);
+  if (a.final_windows.plateau.reached && a.final_windows.far_field.reached) {
+    EXPECT_LT(a.final_metrics.plateau_uplift_m, 0.0);
+    EXPECT_GT(a.final_metrics.max_slope, 0.0);  // the surface rises toward the footwall
+  }
+  const std::string html = read_file(t.str() + "/report.html");
+  for (const char* s : {"normal fault", "down the fault plane", "subsidence",
+                        "studied reverse faulting only"})
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+}
