@@ -58,9 +58,10 @@ BoxNeed box_needed(const FaultGeometry& g) {
 Windows check_windows(const Windows& placed, const FaultGeometry& g, Values x, Values dy,
                       double throw_m, double h, double dmax) {
   Windows w = placed;
-  const double tol = std::max(kLevelFraction * std::fabs(throw_m), kLevelDiameters * dmax);
+  const double floor = kLevelDiameters * dmax;
+  const double flat_tol = std::max(kFarFieldLevelFraction * std::fabs(throw_m), floor);
   const std::vector<double> ys = h > 0 ? smooth(x, dy, x, h) : std::vector<double>(dy.begin(), dy.end());
-  auto check = [&](Window& win, double expected, const char* name) {
+  auto check = [&](Window& win, double expected, double tol, const char* name) {
     if (!win.fits) {
       win.reason = fmt::format("the {} window does not fit in the box ({:.1f} to {:.1f} mm)",
                                name, win.x_min_m * 1e3, win.x_max_m * 1e3);
@@ -79,18 +80,19 @@ Windows check_windows(const Windows& placed, const FaultGeometry& g, Values x, V
     win.trend_m = in.size() < 2 ? 0.0
                                 : median(Values(in).subspan(in.size() - half)) -
                                       median(Values(in).first(half));
-    if (!(std::fabs(win.trend_m) <= tol) || !(std::fabs(win.level_m - expected) <= tol)) {
+    if (!(std::fabs(win.trend_m) <= flat_tol) || !(std::fabs(win.level_m - expected) <= tol)) {
       win.reason = fmt::format(
           "the {} is not flat at its level in x = {:.1f} to {:.1f} mm: median {:.2f} mm "
-          "(expected {:.2f} +- {:.2f}), trend across it {:.2f} mm",
+          "(expected {:.2f} +- {:.2f}), trend across it {:.2f} mm (at most {:.2f})",
           name, win.x_min_m * 1e3, win.x_max_m * 1e3, win.level_m * 1e3, expected * 1e3,
-          tol * 1e3, win.trend_m * 1e3);
+          tol * 1e3, win.trend_m * 1e3, flat_tol * 1e3);
       return;
     }
     win.reached = true;
   };
-  check(w.far_field, 0.0, "far field");
-  check(w.plateau, g.normal ? -std::fabs(throw_m) : std::fabs(throw_m), "plateau");
+  check(w.far_field, 0.0, flat_tol, "far field");
+  check(w.plateau, g.normal ? -std::fabs(throw_m) : std::fabs(throw_m),
+        std::max(kPlateauLevelFraction * std::fabs(throw_m), floor), "plateau");
   return w;
 }
 

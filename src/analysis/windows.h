@@ -24,14 +24,17 @@
 //     the tip (x = -76 mm at 80 g on the default bed): edge at x = -kNormalHangingWallEdge H.
 //   * a window shorter than kMinWindow H does not fit: the box is too short for this geometry.
 // Check [decision], on the profile dy(x) (the surface change since faulting began) smoothed as
-// the metrics smooth it, with tol = max(kLevelFraction x throw, kLevelDiameters x dmax) (the
-// raw profile's grain-scale bumps reach half the largest diameter: +-3 mm with the default
-// example's 6 mm disks, and a window is only two or three smoothing widths long):
+// the metrics smooth it, with tol = max(f x throw, kLevelDiameters x dmax) (the raw profile's
+// grain-scale bumps reach half the largest diameter: +-3 mm with the default example's 6 mm
+// disks, and a window is only two or three smoothing widths long):
 //   * reached: the window fits, holds samples, its smoothed profile is flat (the medians of its
-//     two halves differ by at most tol: a trend across the window, not the grain-scale bumps,
-//     which reach half a disk diameter on the raw profile) and its median is where it should
-//     be: within tol of 0 for the far field, of +throw for a reverse plateau and of -throw for
-//     a normal one.
+//     two halves differ by at most the far field's tol: a trend across the window, not the
+//     grain-scale bumps) and its median is where it should be: within tol of 0 for the far
+//     field (f = kFarFieldLevelFraction: every level is read against it), of +throw for a
+//     reverse plateau and of -throw for a normal one (f = kPlateauLevelFraction: a hanging wall
+//     thickens or thins as the block's end wall pushes or pulls it - measured at 45 degrees, the
+//     whole hanging wall stood 2-4 mm above a 50 mm throw -, while a window inside the deformed
+//     zone sits far below the throw or leans).
 #pragma once
 
 #include <string>
@@ -49,7 +52,8 @@ inline constexpr double kHangingWallEdge = 0.3;   // x H: the plateau window end
 inline constexpr double kNormalWallClearance = 0.6;    // x H from wall 4 (normal)
 inline constexpr double kNormalHangingWallEdge = 0.5;  // x H (normal)
 inline constexpr double kMinWindow = 0.1;         // x H: the shortest window
-inline constexpr double kLevelFraction = 0.05;    // of the throw
+inline constexpr double kFarFieldLevelFraction = 0.05;  // of the throw
+inline constexpr double kPlateauLevelFraction = 0.10;   // of the throw
 inline constexpr double kLevelDiameters = 0.5;    // of the largest disk diameter
 
 struct FaultGeometry {
