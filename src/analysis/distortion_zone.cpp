@@ -87,7 +87,17 @@ DistortionZone distortion_zone(std::span<const LayerHinges> layers,
       ys.push_back(z.levels[q].centre_y_m);
     }
     z.near_surface_line = fit_line_x_of_y(xs, ys);
-    z.near_surface_dip_deg = rising_angle_deg(z.near_surface_line.b);
+    const double dip = rising_angle_deg(z.near_surface_line.b);
+    // a band dips toward the hanging wall, as the fault does: a line leaning the other way
+    // (centres that jump between strands from layer to layer) is no dip of the rupture
+    if (dip > 0.0 && dip < 90.0)
+      z.near_surface_dip_deg = dip;
+    else
+      z.dip_not_found = std::isfinite(dip) ? "the zone centres of the top layers lean " +
+                                                 std::to_string(dip) + " deg, outside (0, 90)"
+                                           : "the zone centres of the top layers fit no line";
+  } else {
+    z.dip_not_found = "fewer than two marker layers with both hinges below the surface layer";
   }
   return z;
 }

@@ -18,8 +18,10 @@
 // squares through the zone centres of the top k layers (default 3; k = 2 is the line through
 // two centres) at or below dip_max_elevation_m; its angle from horizontal in degrees, measured from the +x (footwall) side, as
 // the fault dip beta is: 90 vertical, < 90 rising toward the footwall (the rupture "curving out
-// over the footwall" gives a smaller angle than 60 near the surface), > 90 leaning back over
-// the hanging wall.
+// over the footwall" gives a smaller angle than 60 near the surface).  A line leaning back over
+// the hanging wall (an angle of 90 or more, e.g. centres that jump between two strands from one
+// layer to the next) is not a dip of the rupture: the dip is then not found (NaN, with the
+// reason in dip_not_found), never a number outside (0, 90).
 //
 // Throw at which the rupture reaches the surface [decision, the paper is silent]: a buried
 // fault spreads each increment of uplift over a surface width of the order of the bed
@@ -36,6 +38,8 @@
 #include <cstddef>
 #include <span>
 #include <vector>
+
+#include <string>
 
 #include "analysis/curvature.h"
 #include "analysis/markers.h"
@@ -62,7 +66,8 @@ struct ZoneLevel {
 
 struct DistortionZone {
   std::vector<ZoneLevel> levels;      // layers with both hinges, ascending elevation
-  double near_surface_dip_deg = kNaN; // see the header comment
+  double near_surface_dip_deg = kNaN; // see the header comment; NaN when not found
+  std::string dip_not_found;          // why it is NaN ("" when found)
   LineXofY near_surface_line;         // the fitted line x = a + b y
   double mean_width_m = kNaN;         // mean of the levels' width_m
   double max_width_m = kNaN;

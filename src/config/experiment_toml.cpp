@@ -937,7 +937,7 @@ std::string fnv1a_hex(const std::string& text) {
 }  // namespace
 
 std::string fingerprint(const ExperimentConfig& config) {
-  return fnv1a_hex("scarp-fingerprint-v1\n" +
+  return fnv1a_hex("scarp-fingerprint-v2\n" +
                    dump_impl(config, [](std::string_view table, std::string_view) {
                      return !table.empty() && table != "output";
                    }));
@@ -960,7 +960,7 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
   const char* name = stage == Stage::Generate      ? "generate"
                      : stage == Stage::Consolidate ? "consolidate"
                                                    : "fault";
-  return fnv1a_hex(std::string("scarp-stage-fingerprint-v1 ") + name + "\n" +
+  return fnv1a_hex(std::string("scarp-stage-fingerprint-v2 ") + name + "\n" +
                    dump_impl(config, keep));
 }
 

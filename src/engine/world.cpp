@@ -1068,9 +1068,11 @@ void get_walls(std::istream& in, std::vector<Wall>& v) {
   for (Wall& w : v) {
     get(in, w.ax), get(in, w.ay), get(in, w.bx), get(in, w.by), get(in, w.kn), get(in, w.ks);
     get(in, w.mu), get(in, w.group), get(in, w.label), get(in, w.side), get(in, w.end_a_group);
-    if (w.side < -1 || w.side > 1) throw std::runtime_error("world state has a bad wall side");
-    if (w.end_a_group < kEndFollowsWall)
-      throw std::runtime_error("world state has a bad wall group");
+    try {
+      check_wall(w);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("world state has a bad wall: ") + e.what());
+    }
   }
 }
 template <class T>
@@ -1099,8 +1101,9 @@ std::uint64_t World::state_hash() const {
   for (const Wall& w : walls_) {  // field by field (no padding bytes); side only when set, so
     f.bytes(&w.ax, 7 * sizeof(double));  // a world of two-sided walls hashes as before it existed
     f.bytes(&w.group, sizeof w.group), f.bytes(&w.label, sizeof w.label);
-    if (w.side != 0) f.bytes(&w.side, sizeof w.side);
-    if (w.end_a_group != kEndFollowsWall) f.bytes(&w.end_a_group, sizeof w.end_a_group);
+    const char side_tag = 'S', end_tag = 'E';  // tagged: the two never hash alike
+    if (w.side != 0) f.bytes(&side_tag, 1), f.bytes(&w.side, sizeof w.side);
+    if (w.end_a_group != kEndFollowsWall) f.bytes(&end_tag, 1), f.bytes(&w.end_a_group, sizeof w.end_a_group);
   }
   f.bytes(&time_, sizeof time_);
   return f.h;

@@ -85,7 +85,7 @@ class World {
   std::size_t add_ball(double x, double y, double r, const BallMaterial& mat, int tag = 0,
                        long id = -1);
   std::size_t add_wall(const Wall& w);  // throws std::invalid_argument for a zero length
-  // Replaces wall k (its contact history is dropped at the next list build, as for a new wall).
+  // Replaces wall k (its contact history is dropped at once; the lists are rebuilt).
   void set_wall(std::size_t k, const Wall& w);
   // Removes every ball with remove[i] != 0; contact history of the remaining ones is kept.
   void remove_balls(const std::vector<char>& remove);

@@ -535,6 +535,10 @@ Json zone_json(const RunAnalysis& a) {
   set_length(z, "max_width", a.zone.max_width_m, N);
   set_length(z, "mean_band_width", a.zone.mean_band_width_m, N);
   z.set("near_surface_dip_deg", a.zone.near_surface_dip_deg);
+  if (a.zone.dip_not_found.empty())
+    z.set("near_surface_dip_not_found", Json());
+  else
+    z.set("near_surface_dip_not_found", a.zone.dip_not_found);
   z.set("fault_dip_deg", a.dip_deg);
   z.set("curves_over_footwall", a.curves_over_footwall);
   return z;

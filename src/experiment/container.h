@@ -32,8 +32,9 @@
 // (tests/experiment/test_container.cpp).
 //
 // A bed is generated and consolidated in the reverse container; at zero slip wall 5 of either
-// sense touches no disk (it lies behind walls 1 and 2 except at the tip, which walls 1 and 2
-// already count), so the fault stage installs its sense's wall 5 without changing the bed.
+// sense and any dip touches no disk (it lies behind walls 1 and 2 except at the tip, which
+// walls 1 and 2 already count), so the fault stage installs the wall 5 of its own sense, dip
+// and throw without changing the bed.
 #pragma once
 
 #include <array>
@@ -64,8 +65,10 @@ ContainerGeometry container_from(const ExperimentConfig& c, double wall_height_m
 // Adds walls 1..5 (labels 1..5) to the world, the block at zero slip.
 void add_container(World& w, const ContainerGeometry& g);
 
-// Replaces wall 5 of a container at zero slip by the fault face of g.sense (the block's group
-// velocity is left alone); InputError if the world has no wall 5 or the block has moved.
+// Replaces wall 5 of a container at zero slip by the fault face of g (its sense, dip and
+// throw: a bed generated for another experiment has its own), unless it already is that wall;
+// the block's group velocity is left alone.  InputError if the world has no wall 5 or the block
+// has moved.
 void install_fault_face(World& w, const ContainerGeometry& g);
 
 // The five walls of the container with the block moved by slip s >= 0 along its sense, in the

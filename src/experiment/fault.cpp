@@ -511,11 +511,11 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
                          g_label(info.g_level) + " g)");
     p.from_g = info.g_level;
     p.phase = std::fabs(info.g_level - N) <= 1e-9 ? 2 : 1;
-    if (c.fault.sense == "normal") {  // beds are made in the reverse container (container.h)
-      ContainerGeometry g = container_from(c, 1.0);
-      g.sense = c.fault.sense;
-      install_fault_face(w, g);
-    }
+    // the bed was made in a container of its own stages' making (reverse, and the dip and
+    // throw of whatever experiment generated it): wall 5 for this run's sense, dip and throw
+    ContainerGeometry g = container_from(c, 1.0);
+    g.sense = c.fault.sense;
+    install_fault_face(w, g);
   }
   w.set_threads(c.threads);
   r.disks = static_cast<long>(w.size());

@@ -73,10 +73,14 @@ TEST(DistortionZone, RuptureCurvingOverTheFootwallFlattensTheNearSurfaceDip) {
   EXPECT_NEAR(z.near_surface_dip_deg, 45.0, 1e-9);
   EXPECT_NEAR(distortion_zone(layers, 2).near_surface_dip_deg, 45.0, 1e-9);
   EXPECT_TRUE(std::isnan(distortion_zone(std::vector<LayerHinges>{}).near_surface_dip_deg));
-  // the surface layer's hanging-wall hinge far back over the hanging wall would make the line
-  // lean back (> 90); left out by dip_max_elevation_m, the dip is that of the layers below
+  // the surface layer's hanging-wall hinge far back over the hanging wall makes the line lean
+  // back (> 90): no dip of a rupture, so not found (never a number outside (0, 90)); left out
+  // by dip_max_elevation_m, the dip is that of the layers below
   layers[9].hinges.hanging_wall.x_m -= 0.15;
-  EXPECT_GT(distortion_zone(layers, 3).near_surface_dip_deg, 90.0);
+  const DistortionZone back = distortion_zone(layers, 3);
+  EXPECT_TRUE(std::isnan(back.near_surface_dip_deg));
+  EXPECT_NE(back.dip_not_found.find("outside (0, 90)"), std::string::npos) << back.dip_not_found;
+  EXPECT_TRUE(distortion_zone(layers, 3, 0.19).dip_not_found.empty());
   EXPECT_NEAR(distortion_zone(layers, 3, 0.19).near_surface_dip_deg, 45.0, 1e-9);
   // layers 8, 7 and 6 (0.16, 0.14, 0.12 m): one of them on the 60 degree part
   const double d3 = distortion_zone(layers, 3, 0.17).near_surface_dip_deg;

@@ -130,6 +130,22 @@ TEST(Windows, AFarFieldThatStillRisesIsNotReached) {
   EXPECT_NE(w.far_field.reason.find("not flat"), std::string::npos) << w.far_field.reason;
 }
 
+TEST(Windows, AFarFieldAtZeroThatLeansIsNotReached) {
+  // its median is 0, but it leans by 8 mm across the window: a trend, not flat
+  const FaultGeometry g = geometry(60, false, -0.15, 0.85);
+  const std::vector<double> x = samples(-0.15, 0.85, 0.002);
+  std::vector<double> dy = scarp_profile(x, kT, 0.13, 0.03, false);
+  const Windows placed = place_windows(g);
+  const double mid = 0.5 * (placed.far_field.x_min_m + placed.far_field.x_max_m);
+  const double span = placed.far_field.x_max_m - placed.far_field.x_min_m;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (x[k] >= placed.far_field.x_min_m) dy[k] += 0.008 * (mid - x[k]) / span;
+  const Windows w = check_windows(placed, g, x, dy, kT, kSmooth, kDmax);
+  EXPECT_NEAR(w.far_field.level_m, 0.0, 2e-4);
+  EXPECT_GT(std::fabs(w.far_field.trend_m), 0.003);
+  EXPECT_FALSE(w.far_field.reached);
+}
+
 TEST(Windows, ANormalFaultProfileGivesThePlateauBelowZero) {
   const FaultGeometry g = geometry(60, true, -0.30, 0.85);
   const std::vector<double> x = samples(-0.30, 0.85, 0.002);

@@ -104,9 +104,9 @@ TEST(WallCorner, SharedEndOfCollinearWallsIsOneContact) {
   }
 }
 
-// The normal-fault block's corner sliding down the footwall's face: the end of wall 1 lies on
-// the face of wall 5 (a T-junction, concave for the sand).  A disk there touches the face and
-// wall 1's face, never wall 1's end point as a third contact.
+// A T-junction: the end of wall 1 lies on the face of wall 5, which runs on past it (concave
+// for the sand, like a block's corner against a longer face).  A disk there touches the face
+// and wall 1's face, never wall 1's end point as a third contact.
 TEST(WallCorner, EndOnAFaceIsCoveredByTheFace) {
   const double b = 60.0 * std::numbers::pi / 180.0, s = 0.01;
   const double cx = -s * std::cos(b), cy = -s * std::sin(b);  // the corner, on wall 5

@@ -11,11 +11,15 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "engine/wall_kernel.h"
+#include "engine/world.h"
 #include "experiment/container.h"
+#include "experiment/specimen.h"
+#include "fault_bed.h"
 
 using namespace scarp;
 
@@ -187,4 +191,53 @@ TEST(Container, BlockWallsFollowTheSense) {
   EXPECT_EQ(n[4].ay, n[0].by);
   for (const Wall& w : r) EXPECT_EQ(w.side, 1);
   for (const Wall& w : n) EXPECT_EQ(w.side, 1);
+}
+
+// The container with the block moving, either sense, stepped with every thread count and lane
+// split, both kernels and a save/load half-way: one state hash (the one-sided walls, the shared
+// points and the sliding end of a normal fault's wall 5 change no bit with the threads).
+TEST(Container, MovingBlockIsBitIdenticalForAnyThreadsKernelAndSaveLoad) {
+  for (const char* sense : {"reverse", "normal"}) {
+    SCOPED_TRACE(sense);
+    const ExperimentConfig c = fault_test::tiny_config("unused");
+    World base = load_specimen(fault_test::tiny_bed());
+    ContainerGeometry g = container_from(c, 1.0);
+    g.sense = sense;
+    install_fault_face(base, g);
+    double ux = 0, uy = 0;
+    block_direction(c.fault.dip_deg, sense, ux, uy);
+    base.set_group_velocity(kBlockGroup, 0.2 * ux, 0.2 * uy);  // fast: 0.2 m/s
+    base.set_serial_below(0);  // really parallel, small as the bed is
+    auto run = [&](int threads, std::vector<double> shares, kernel::Kind kind, bool reload) {
+      World w = base;
+      w.set_threads(threads);
+      w.set_lane_shares(std::move(shares));
+      w.set_kernel_kind(kind);
+      w.step(1500);
+      if (reload) {
+        std::stringstream io;
+        w.save_state(io);
+        World r;
+        r.load_state(io);
+        r.set_threads(threads);
+        r.set_serial_below(0);
+        r.set_kernel_kind(kind);
+        w = std::move(r);
+      }
+      w.step(1500);
+      return w.state_hash();
+    };
+    const kernel::Kind best = kernel::best_kind();
+    const std::uint64_t ref = run(1, {}, kernel::Kind::scalar, false);
+    EXPECT_EQ(run(2, {}, best, false), ref);
+    EXPECT_EQ(run(3, {}, best, false), ref);
+    EXPECT_EQ(run(2, {1, 3}, best, false), ref);
+    EXPECT_EQ(run(3, {6, 1, 2}, kernel::Kind::scalar, false), ref);
+    EXPECT_EQ(run(2, {}, best, true), ref);
+    // and the block did move the walls: a different state from a block at rest
+    World still = base;
+    still.set_group_velocity(kBlockGroup, 0.0, 0.0);
+    still.step(3000);
+    EXPECT_NE(still.state_hash(), ref);
+  }
 }

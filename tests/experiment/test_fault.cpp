@@ -323,8 +323,11 @@ FaultResult run_with_kills(const ExperimentConfig& c, double g, const std::strin
 }  // namespace
 
 TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
-  TempDir t("fault_resume");
+  for (const char* sense : {"reverse", "normal"}) {  // normal: wall 5's end slides with the block
+  SCOPED_TRACE(sense);
+  TempDir t(std::string("fault_resume_") + sense);
   ExperimentConfig c = tiny_config(t.str());
+  c.fault.sense = sense;
   c.fault.throw_m = 0.002;
   c.fault.snapshot_throws_m = {};
   // at 4 g from the 1 g bed: the ramp 1 -> 2 -> 4 g is settled first, then the faulting
@@ -354,6 +357,35 @@ TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
               load_specimen(t.str() + "/ref/specimen.scarp").state_hash());
     EXPECT_FALSE(fs::exists(dir + "/fault.ckpt"));  // removed once finished
   }
+  }
+}
+
+// A bed generated for another dip (its wall 5 along 60 degrees) faulted at 75 degrees: the
+// fault stage installs the skirt of the run's own dip and length, so no gap opens at the tip.
+TEST(FaultStage, ABedOfAnotherDipGetsTheRunsFaultFace) {
+  TempDir t("fault_other_dip");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.dip_deg = 75;
+  c.fault.throw_m = 0.004;
+  c.fault.snapshot_throws_m = {};
+  const std::string dir = t.str() + "/fault-1g";
+  fault_tiny(c, 1.0, dir);
+  const World w1 = load_specimen(dir + "/specimen.scarp");
+  const double b = 75.0 * std::numbers::pi / 180.0;
+  double dx = 0, dy = 0;
+  w1.group_displacement(kBlockGroup, dx, dy);
+  bool seen = false;
+  for (const Wall& wl : w1.walls())
+    if (wl.label == kFaultFaceLabel) {
+      seen = true;
+      // from the block's corner down along 75 degrees, past the tip
+      EXPECT_NEAR(wl.ax, dx, 1e-12);
+      EXPECT_NEAR(wl.ay, dy, 1e-12);
+      EXPECT_NEAR(std::atan2(wl.ay - wl.by, wl.ax - wl.bx), b, 1e-9);
+      EXPECT_LT(wl.by, -0.001);
+    }
+  EXPECT_TRUE(seen);
+  for (std::size_t i = 0; i < w1.size(); ++i) EXPECT_GT(w1.y()[i], 0.0);  // none fell through
 }
 
 TEST(FaultStage, NoBedIsAnInputError) {

@@ -74,10 +74,10 @@ TEST(FaultStudy, NormalFaultRunsAndReportsASubsidence) {
   EXPECT_TRUE(a.windows.geometry.normal);
   // the hanging wall's surface went down by about the throw
   EXPECT_LT(a.final_windows.plateau.level_m, -0.5 * 0.004);
-  if (a.final_windows.plateau.reached && a.final_windows.far_field.reached) {
-    EXPECT_LT(a.final_metrics.plateau_uplift_m, 0.0);
-    EXPECT_GT(a.final_metrics.max_slope, 0.0);  // the surface rises toward the footwall
-  }
+  EXPECT_TRUE(a.final_windows.plateau.reached) << a.final_windows.plateau.reason;
+  EXPECT_TRUE(a.final_windows.far_field.reached) << a.final_windows.far_field.reason;
+  EXPECT_LT(a.final_metrics.plateau_uplift_m, 0.0);
+  EXPECT_GT(a.final_metrics.max_slope, 0.0);  // the surface rises toward the footwall
   const std::string html = read_file(t.str() + "/report.html");
   for (const char* s : {"normal fault", "down the fault plane", "subsidence",
                         "studied reverse faulting only"})
