@@ -101,9 +101,15 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
       const std::string file = src.substr(0, src.find(':')), key = src.substr(src.find(':') + 1);
       const double a = member_metric(out / "members" / names[2 * g], file, key);
       const double b = member_metric(out / "members" / names[2 * g + 1], file, key);
-      ASSERT_TRUE(std::isfinite(a) && std::isfinite(b)) << name;
       const JsonValue* m = grp.get("metrics")->get(name);
       ASSERT_NE(m, nullptr) << name;
+      if (!(std::isfinite(a) && std::isfinite(b))) {
+        // a member where it was not measured (null, e.g. a near-surface dip not found on so
+        // small a bed) is left out and counted as missing
+        EXPECT_EQ(m->get("n")->number(), std::isfinite(a) + std::isfinite(b)) << name;
+        EXPECT_EQ(m->get("missing")->number(), 2 - std::isfinite(a) - std::isfinite(b)) << name;
+        continue;
+      }
       const double mean = (a + b) / 2, sd = std::fabs(a - b) / std::sqrt(2.0);
       const double half = 12.7062047361747 * sd / std::sqrt(2.0);
       EXPECT_EQ(m->get("n")->number(), 2) << name;
