@@ -1,5 +1,7 @@
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -16,15 +18,29 @@ namespace scarp::cli {
 
 namespace {
 
+// A measured length in mm, or "not measured" (a metric the analysis reported as missing).
+std::string mm_text(double v_m) {
+  return std::isfinite(v_m) ? fmt::format("{:.1f} mm", v_m * 1e3) : "not measured";
+}
+std::string deg_text(double v, const char* missing) {
+  return std::isfinite(v) ? fmt::format("{:.1f} deg", v) : missing;
+}
+
 void print_run(const RunAnalysis& a) {
   const auto& m = a.final_metrics;
-  std::printf("%s: %s g, throw %.2f mm: deformation begins at x = %.1f mm, scarp at %.1f mm, "
-              "max slope %.1f deg; band width %.1f mm (%.2f m prototype) over %zu layers, "
-              "near-surface dip %.1f deg; rupture at the surface at throw %.2f mm\n",
-              a.dir.c_str(), g_label(a.g_level).c_str(), a.final_throw_m * 1e3,
-              m.zone_start_x_m * 1e3, m.scarp_x_m * 1e3, m.max_slope_deg,
-              a.zone.mean_band_width_m * 1e3, a.zone.mean_band_width_m * a.g_level,
-              a.zone.levels.size(), a.zone.near_surface_dip_deg, a.outcrop.throw_m * 1e3);
+  std::printf("%s\n", fmt::format("{}: {} g, throw {:.2f} mm: deformation begins at x = {}, "
+                                  "scarp at {}, max slope {}; band width {} ({:.2f} m "
+                                  "prototype) over {} layers, near-surface dip {}; rupture at "
+                                  "the surface at throw {}",
+                                  a.dir, g_label(a.g_level), a.final_throw_m * 1e3,
+                                  mm_text(m.zone_start_x_m), mm_text(m.scarp_x_m),
+                                  deg_text(m.max_slope_deg, "not measured"), mm_text(a.zone.mean_band_width_m),
+                                  a.zone.mean_band_width_m * a.g_level, a.zone.levels.size(),
+                                  deg_text(a.zone.near_surface_dip_deg, "not found"),
+                                  mm_text(a.outcrop.throw_m))
+                           .c_str());
+  if (!a.not_measured.empty())
+    std::printf("%s: surface metrics not measured: %s\n", a.dir.c_str(), a.not_measured.c_str());
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -23,11 +25,17 @@ void register_run(CLI::App& app) {
       std::printf("%s: throw %.2f mm, speed %.4g m/s (inertial number %.3g)%s\n",
                   fault_dir_name(f.g_level).c_str(), f.final_throw_m * 1e3, f.speed.speed_m_s,
                   f.speed.inertial_number, f.skipped ? " (finished before)" : "");
-    for (const RunAnalysis& a : r.analysis.runs)
-      std::printf("%s g: deformation begins at x = %.1f mm, band width %.1f mm, near-surface "
-                  "dip %.1f deg\n",
-                  g_label(a.g_level).c_str(), a.final_metrics.zone_start_x_m * 1e3,
-                  a.zone.mean_band_width_m * 1e3, a.zone.near_surface_dip_deg);
+    for (const RunAnalysis& a : r.analysis.runs) {
+      const double x = a.final_metrics.zone_start_x_m, dip = a.zone.near_surface_dip_deg;
+      std::printf("%s g: deformation begins at x = %s, band width %.1f mm, near-surface dip %s\n",
+                  g_label(a.g_level).c_str(),
+                  std::isfinite(x) ? fmt::format("{:.1f} mm", x * 1e3).c_str() : "not measured",
+                  a.zone.mean_band_width_m * 1e3,
+                  std::isfinite(dip) ? fmt::format("{:.1f} deg", dip).c_str() : "not found");
+      if (!a.not_measured.empty())
+        std::printf("%s g: surface metrics not measured: %s\n", g_label(a.g_level).c_str(),
+                    a.not_measured.c_str());
+    }
     std::printf("report: %s (%.0f s)\n", r.report_path.c_str(), r.seconds);
   });
 }
