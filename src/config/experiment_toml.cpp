@@ -1023,7 +1023,10 @@ void set_experiment_key(ExperimentConfig& config, std::string_view dotted_key,
   Ctx ctx;
   ctx.name = where;
   Reader reader{ctx};
-  const auto [table, key] = split_dotted(dotted_key);
+  // (not a structured binding: clang 14 cannot capture one in a lambda)
+  const auto split = split_dotted(dotted_key);
+  const auto& table = split.first;
+  const auto& key = split.second;
   for_each_field(config, [&](const char* t, const char* k, auto& field, const Rule& rule) {
     if (table == t && key == k) reader.read(n, std::string(dotted_key), key, field, rule);
   });

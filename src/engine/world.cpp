@@ -1064,8 +1064,9 @@ void get_walls(std::istream& in, std::vector<Wall>& v) {
   std::uint64_t n = 0;
   get(in, n);
   if (n > (1u << 20)) throw std::runtime_error("world state has an implausible wall count");
-  v.assign(static_cast<std::size_t>(n), Wall{});
-  for (Wall& w : v) {
+  v.clear();  // grown as the walls arrive: a corrupt count must not allocate before the bytes
+  for (std::uint64_t k = 0; k < n; ++k) {
+    Wall& w = v.emplace_back();
     get(in, w.ax), get(in, w.ay), get(in, w.bx), get(in, w.by), get(in, w.kn), get(in, w.ks);
     get(in, w.mu), get(in, w.group), get(in, w.label), get(in, w.side), get(in, w.end_a_group);
     try {
