@@ -96,6 +96,14 @@ Windows check_windows(const Windows& placed, const FaultGeometry& g, Values x, V
   return w;
 }
 
+SurfaceMetricsOptions with_windows(SurfaceMetricsOptions o, const Windows& w) {
+  o.plateau_x_min_m = w.plateau.x_min_m;
+  o.plateau_x_max_m = w.plateau.x_max_m;
+  o.far_field_x_min_m = w.far_field.x_min_m;
+  o.far_field_x_max_m = w.far_field.x_max_m;
+  return o;
+}
+
 SurfaceMetrics only_measured(const SurfaceMetrics& m, const Windows& w) {
   if (w.far_field.reached && w.plateau.reached) return m;
   SurfaceMetrics out;  // all NaN

@@ -95,6 +95,9 @@ BoxNeed box_needed(const FaultGeometry& g);
 Windows check_windows(const Windows& placed, const FaultGeometry& g, Values x_m, Values dy_m,
                       double throw_m, double smoothing_half_width_m, double dmax_m);
 
+// The surface metrics' options with their plateau and far-field windows set to these.
+SurfaceMetricsOptions with_windows(SurfaceMetricsOptions o, const Windows& w);
+
 // The metrics with every value that depends on a window not reached set to NaN: without the
 // far field nothing is measured (every level, the scarp and the zone are read against it; a
 // zone that runs past the box puts the steepest slope elsewhere); without the plateau all but

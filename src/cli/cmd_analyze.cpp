@@ -1,12 +1,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/measured.h"
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
 #include "experiment/analyze.h"
@@ -17,14 +17,6 @@
 namespace scarp::cli {
 
 namespace {
-
-// A measured length in mm, or "not measured" (a metric the analysis reported as missing).
-std::string mm_text(double v_m) {
-  return std::isfinite(v_m) ? fmt::format("{:.1f} mm", v_m * 1e3) : "not measured";
-}
-std::string deg_text(double v, const char* missing) {
-  return std::isfinite(v) ? fmt::format("{:.1f} deg", v) : missing;
-}
 
 void print_run(const RunAnalysis& a) {
   const auto& m = a.final_metrics;

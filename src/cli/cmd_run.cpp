@@ -1,11 +1,10 @@
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
-#include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/measured.h"
 #include "cli/session.h"
 #include "experiment/study.h"
 
@@ -26,12 +25,10 @@ void register_run(CLI::App& app) {
                   fault_dir_name(f.g_level).c_str(), f.final_throw_m * 1e3, f.speed.speed_m_s,
                   f.speed.inertial_number, f.skipped ? " (finished before)" : "");
     for (const RunAnalysis& a : r.analysis.runs) {
-      const double x = a.final_metrics.zone_start_x_m, dip = a.zone.near_surface_dip_deg;
       std::printf("%s g: deformation begins at x = %s, band width %.1f mm, near-surface dip %s\n",
-                  g_label(a.g_level).c_str(),
-                  std::isfinite(x) ? fmt::format("{:.1f} mm", x * 1e3).c_str() : "not measured",
+                  g_label(a.g_level).c_str(), mm_text(a.final_metrics.zone_start_x_m).c_str(),
                   a.zone.mean_band_width_m * 1e3,
-                  std::isfinite(dip) ? fmt::format("{:.1f} deg", dip).c_str() : "not found");
+                  deg_text(a.zone.near_surface_dip_deg, "not found").c_str());
       if (!a.not_measured.empty())
         std::printf("%s g: surface metrics not measured: %s\n", g_label(a.g_level).c_str(),
                     a.not_measured.c_str());

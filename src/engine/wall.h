@@ -25,6 +25,8 @@ struct Wall {
   int label = 0;  // the user's wall number (the paper's 1..5)
   int side = 0;
   int end_a_group = kEndFollowsWall;
+
+  bool operator==(const Wall&) const = default;
 };
 
 }  // namespace scarp

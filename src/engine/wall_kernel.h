@@ -32,13 +32,14 @@ namespace scarp::kernel {
 // rounding, about 1e-12 m after 1e6 steps).
 inline constexpr double kSamePointFraction = 1e-6;
 
-// A ball's centre against one wall segment.
+// A ball's centre against one wall segment.  No default member values: the integrator keeps
+// a stack array of these per ball near a wall, and wall_geometry sets every field.
 struct WallGeometry {
-  double cx = 0, cy = 0;  // the closest point of the segment (law::closest_on_segment)
-  double d2 = 0;          // squared distance from the centre to it
-  double px = 0, py = 0;  // the end point itself, for an end contact
-  int end = 0;            // 0: inside the segment (a face contact); 1: at end a; 2: at end b
-  bool front = true;      // the centre is on the wall's side (always, for a two-sided wall)
+  double cx, cy;  // the closest point of the segment (law::closest_on_segment)
+  double d2;      // squared distance from the centre to it
+  double px, py;  // the end point itself, for an end contact
+  int end;        // 0: inside the segment (a face contact); 1: at end a; 2: at end b
+  bool front;     // the centre is on the wall's side (always, for a two-sided wall)
 };
 
 SCARP_HD inline WallGeometry wall_geometry(const Wall& w, double x, double y) {
@@ -54,6 +55,7 @@ SCARP_HD inline WallGeometry wall_geometry(const Wall& w, double x, double y) {
   g.d2 = dx * dx + dy * dy;
   g.px = g.end == 2 ? w.bx : w.ax;
   g.py = g.end == 2 ? w.by : w.ay;
+  g.front = true;
   if (w.side != 0) {
     const double c = ex * (y - w.ay) - ey * (x - w.ax);  // > 0: the centre is left of a->b
     g.front = w.side > 0 ? c > 0.0 : c < 0.0;

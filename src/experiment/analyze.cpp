@@ -168,10 +168,7 @@ AnalysisWindows analysis_windows(const ExperimentConfig& c, double dmax) {
   w.metrics.smoothing_half_width_m = h;
   w.geometry = fault_geometry(c);
   w.placed = analysis::place_windows(w.geometry);
-  w.metrics.plateau_x_min_m = w.placed.plateau.x_min_m;
-  w.metrics.plateau_x_max_m = w.placed.plateau.x_max_m;
-  w.metrics.far_field_x_min_m = w.placed.far_field.x_min_m;
-  w.metrics.far_field_x_max_m = w.placed.far_field.x_max_m;
+  w.metrics = analysis::with_windows(w.metrics, w.placed);
   double ux = 0, uy = 0;
   block_direction(c.fault.dip_deg, c.fault.sense, ux, uy);
   const double slip = c.fault.throw_m / std::fabs(uy);

@@ -67,12 +67,7 @@ void install_fault_face(World& w, const ContainerGeometry& g) {
   for (std::size_t k = 0; k < w.walls().size(); ++k) {
     const Wall& now = w.walls()[k];
     if (now.label != kFaultFaceLabel) continue;
-    const Wall& want = walls[4];
-    const bool same = now.ax == want.ax && now.ay == want.ay && now.bx == want.bx &&
-                      now.by == want.by && now.kn == want.kn && now.ks == want.ks &&
-                      now.mu == want.mu && now.group == want.group && now.side == want.side &&
-                      now.end_a_group == want.end_a_group;
-    if (!same) w.set_wall(k, want);  // (the same wall: nothing changes, not even the lists)
+    if (!(now == walls[4])) w.set_wall(k, walls[4]);  // the same wall: not even the lists change
     return;
   }
   throw InputError("the bed has no fault face (wall 5): is it a bed of scarp generate?");

@@ -44,6 +44,13 @@ std::vector<double> samples(double a, double b, double step) {
 
 constexpr double kH = 0.2, kT = 0.05, kDmax = 0.006, kSmooth = 0.02;
 
+// The metrics' options with these windows, smoothed over kSmooth.
+SurfaceMetricsOptions smoothed_options(const Windows& w) {
+  SurfaceMetricsOptions o;
+  o.smoothing_half_width_m = kSmooth;
+  return with_windows(o, w);
+}
+
 }  // namespace
 
 TEST(Windows, PlacedFromTheGeometry) {
@@ -79,11 +86,7 @@ TEST(Windows, AReverseScarpInALongBoxReachesBoth) {
   EXPECT_TRUE(w.plateau.reached) << w.plateau.reason;
   EXPECT_NEAR(w.far_field.level_m, 0.0, 1e-6);
   EXPECT_NEAR(w.plateau.level_m, kT, 1e-6);
-  SurfaceMetricsOptions o;
-  o.smoothing_half_width_m = kSmooth;
-  o.plateau_x_min_m = w.plateau.x_min_m, o.plateau_x_max_m = w.plateau.x_max_m;
-  o.far_field_x_min_m = w.far_field.x_min_m, o.far_field_x_max_m = w.far_field.x_max_m;
-  const SurfaceMetrics m = only_measured(surface_metrics(x, dy, o), w);
+  const SurfaceMetrics m = only_measured(surface_metrics(x, dy, smoothed_options(w)), w);
   EXPECT_NEAR(m.plateau_uplift_m, kT, 1e-6);
   EXPECT_NEAR(m.scarp_x_m, 0.13, 0.0021);
   EXPECT_LT(m.max_slope, 0.0);  // the surface falls toward the footwall
@@ -154,11 +157,7 @@ TEST(Windows, ANormalFaultProfileGivesThePlateauBelowZero) {
   EXPECT_TRUE(w.plateau.reached) << w.plateau.reason;
   EXPECT_TRUE(w.far_field.reached) << w.far_field.reason;
   EXPECT_NEAR(w.plateau.level_m, -kT, 1e-6);
-  SurfaceMetricsOptions o;
-  o.smoothing_half_width_m = kSmooth;
-  o.plateau_x_min_m = w.plateau.x_min_m, o.plateau_x_max_m = w.plateau.x_max_m;
-  o.far_field_x_min_m = w.far_field.x_min_m, o.far_field_x_max_m = w.far_field.x_max_m;
-  const SurfaceMetrics m = only_measured(surface_metrics(x, dy, o), w);
+  const SurfaceMetrics m = only_measured(surface_metrics(x, dy, smoothed_options(w)), w);
   EXPECT_NEAR(m.plateau_uplift_m, -kT, 1e-6);  // a subsidence
   EXPECT_NEAR(m.scarp_x_m, 0.08, 0.0021);
   EXPECT_GT(m.max_slope, 0.0);  // the surface rises toward the footwall

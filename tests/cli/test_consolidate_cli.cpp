@@ -13,30 +13,17 @@
 #include <string>
 
 #include "experiment/consolidate_bed.h"
+#include "support/cli_run.h"
 #include "support/test_files.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
+using scarp::test::CliRun;
 using scarp::test::slurp;
 
-CliRun run(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + SCARP_BINARY + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "'";
-  const int rc = std::system(cmd.c_str());
-  CliRun r;
-  if (rc != -1 && WIFEXITED(rc)) r.status = WEXITSTATUS(rc);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+CliRun run(const fs::path& dir, const std::string& args) { return scarp::test::run_scarp(dir, args); }
 
 // The small bed's experiment (tests/experiment/consolidate_bed.h small_config) as a file.
 std::string small_toml(const fs::path& out_dir, const std::string& extra = "") {

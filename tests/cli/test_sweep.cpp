@@ -36,7 +36,7 @@ double member_metric(const fs::path& member, const std::string& file, const std:
 
 TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
   TempDir t("sweep_grid");
-  write(t.path / "tiny.toml", kTinyExperiment);
+  write(t.path / "tiny.toml", tiny_experiment());
   write(t.path / "sweep.toml",
         "base = \"tiny.toml\"\nout = \"" + (t.path / "out").string() +
             "\"\nseeds = 2\n[vary]\n\"fault.dip_deg\" = [45, 60]\n");
@@ -151,7 +151,7 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
 
 TEST(SweepCli, KilledSweepResumesToTheSameSummary) {
   TempDir t("sweep_kill");
-  write(t.path / "tiny.toml", kTinyExperiment);
+  write(t.path / "tiny.toml", tiny_experiment());
   write(t.path / "sweep.toml", "base = \"tiny.toml\"\nseeds = 2\n[vary]\n\"fault.dip_deg\" = [50]\n");
   const std::string sweep = (t.path / "sweep.toml").string();
   const CliRun ref = run_scarp(t.path, "sweep '" + sweep + "' --out '" + (t.path / "ref").string() + "' --jobs 2 --quiet");
@@ -193,7 +193,7 @@ TEST(SweepCli, KilledSweepResumesToTheSameSummary) {
 
 TEST(SweepCli, FailingMemberIsReportedAndTheOthersFinish) {
   TempDir t("sweep_fail");
-  write(t.path / "tiny.toml", kTinyExperiment);
+  write(t.path / "tiny.toml", tiny_experiment());
   // 5 settling steps cannot reach equilibrium: that member's bed (generate) fails
   write(t.path / "sweep.toml", "base = \"tiny.toml\"\nout = \"" + (t.path / "out").string() +
                                    "\"\n[vary]\n\"specimen.settle_max_steps\" = [400000, 5]\n");

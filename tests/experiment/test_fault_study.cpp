@@ -11,9 +11,11 @@
 using namespace scarp;
 using namespace scarp::fault_test;
 
-TEST(FaultStudy, RunsEveryStageThenReusesThem) {
-  TempDir t("fault_study");
-  ExperimentConfig c = tiny_config(t.str());
+namespace {
+
+// The tiny study: 3 layers of 120 disks, 1 -> 4 g, a 2 mm throw at 4 g, with figures.
+ExperimentConfig tiny_study(const std::string& dir) {
+  ExperimentConfig c = tiny_config(dir);
   c.specimen.layers = 3;
   c.specimen.disks_per_layer = 120;
   c.consolidation.g_levels = {1, 4};
@@ -21,9 +23,22 @@ TEST(FaultStudy, RunsEveryStageThenReusesThem) {
   c.fault.throw_m = 0.002;
   c.fault.snapshot_throws_m = {};
   c.output.figures = true;
+  return c;
+}
+
+StageContext study_context(const std::string& dir) {
   StageContext base;
-  base.dir = t.str();
+  base.dir = dir;
   base.checkpoint_every_s = 1e9;
+  return base;
+}
+
+}  // namespace
+
+TEST(FaultStudy, RunsEveryStageThenReusesThem) {
+  TempDir t("fault_study");
+  const ExperimentConfig c = tiny_study(t.str());
+  const StageContext base = study_context(t.str());
   const StudyResult r = run_study(c, base);
   EXPECT_FALSE(r.generate_reused);
   EXPECT_TRUE(r.consolidate_ran);
@@ -53,18 +68,10 @@ TEST(FaultStudy, RunsEveryStageThenReusesThem) {
 // reverse-fault statements.
 TEST(FaultStudy, NormalFaultRunsAndReportsASubsidence) {
   TempDir t("fault_study_normal");
-  ExperimentConfig c = tiny_config(t.str());
-  c.specimen.layers = 3;
-  c.specimen.disks_per_layer = 120;
-  c.consolidation.g_levels = {1, 4};
-  c.fault.g_levels = {4};
+  ExperimentConfig c = tiny_study(t.str());
   c.fault.sense = "normal";
   c.fault.throw_m = 0.004;
-  c.fault.snapshot_throws_m = {};
-  c.output.figures = true;
-  StageContext base;
-  base.dir = t.str();
-  base.checkpoint_every_s = 1e9;
+  const StageContext base = study_context(t.str());
   const StudyResult r = run_study(c, base);
   ASSERT_EQ(r.faults.size(), 1u);
   EXPECT_NEAR(r.faults[0].block_dy_m, -0.004, 1e-6);

@@ -17,17 +17,7 @@ scarp=$(realpath "${1:-$root/build/release/scarp}")
 [ -x "$scarp" ] || { echo "slurm test: no scarp binary at $scarp" >&2; exit 1; }
 t0=$(date +%s)
 
-missing=()
-for p in slurmctld slurmd slurm-client munge; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "slurm test: installing ${missing[*]}" >&2
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
-    slurmctld slurmd slurm-client munge >&2
-fi
+"$root/scripts/apt-install-missing.sh" "slurm test" slurmctld slurmd slurm-client munge
 
 tmp=$(mktemp -d /tmp/scarp_slurm.XXXXXX)
 chmod 700 "$tmp"
@@ -120,34 +110,7 @@ done
 echo "slurm test: cluster up in $(( $(date +%s) - t0 )) s" >&2
 
 # the sweep
-cat >"$tmp/tiny.toml" <<'TOML'
-name = "slurm-tiny"
-threads = 1
-[specimen]
-box_left_m = -0.03
-box_right_m = 0.06
-height_m = 0.024
-layers = 3
-disks_per_layer = 120
-marker_spacing_m = 0.006
-marker_thickness_m = 0.003
-[consolidation]
-g_levels = [1, 4]
-measure_radius_m = 0.006
-profile_columns = 1
-[fault]
-g_levels = [4]
-throw_m = 0.002
-speed_m_s = 0.05
-profile_every_m = 0.001
-snapshot_throws_m = []
-scan_x_min_m = -0.03
-scan_x_max_m = 0.06
-scan_spacing_m = 0.001
-[output]
-vtk = false
-figures = false
-TOML
+cp "$root/tests/data/tiny-sweep.toml" "$tmp/tiny.toml"
 cat >"$tmp/sweep.toml" <<'TOML'
 base = "tiny.toml"
 seeds = 2
