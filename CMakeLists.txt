@@ -62,12 +62,12 @@ function(scarp_module name)
   endif()
 endfunction()
 
-scarp_module(engine DEPS OpenMP::OpenMP_CXX)
+scarp_module(engine DEPS OpenMP::OpenMP_CXX fmt::fmt)
 scarp_module(io DEPS scarp_engine ZLIB::ZLIB)
 scarp_module(config DEPS scarp_engine tomlplusplus::tomlplusplus)
 scarp_module(analysis DEPS scarp_engine fmt::fmt)
 scarp_module(output DEPS scarp_analysis scarp_io PkgConfig::CAIRO)
-scarp_module(experiment DEPS scarp_engine scarp_io scarp_config scarp_analysis scarp_output)
+scarp_module(experiment DEPS scarp_engine scarp_io scarp_config scarp_analysis scarp_output fmt::fmt)
 target_compile_definitions(scarp_experiment PUBLIC SCARP_VERSION="${PROJECT_VERSION}")
 
 file(GLOB _cli_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
@@ -98,6 +98,17 @@ if(SCARP_BUILD_TESTS)
         PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive"
                    FIXTURES_REQUIRED scarp_test_cache)
     endif()
+  endforeach()
+  # Tests that need the machine to themselves (a deliberately loaded core): one binary each,
+  # run alone.
+  file(GLOB _ssrc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/serial/*.cpp)
+  foreach(f ${_ssrc})
+    get_filename_component(_n ${f} NAME_WE)
+    add_executable(${_n} ${f})
+    target_link_libraries(${_n} PRIVATE scarp_engine GTest::gtest_main)
+    target_include_directories(${_n} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    add_test(NAME ${_n} COMMAND ${_n})
+    set_tests_properties(${_n} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   endforeach()
 endif()
 

@@ -23,6 +23,9 @@ void add_common_options(CLI::App* cmd, CommonOptions& o) {
                 "refuse a box too short for the fault's analysis windows (else a warning)");
   cmd->add_option("--checkpoint-every", o.checkpoint_every_s,
                   "seconds between checkpoints (overrides output.checkpoint_every_s)");
+  cmd->add_flag("--profile", o.profile,
+                "print where each stage's wall time goes (also SCARP_PROFILE=1); "
+                "written to <stage>/profile.txt");
 }
 
 Session::Session(const CommonOptions& o, const std::string& command) {
@@ -57,6 +60,7 @@ Session::Session(const CommonOptions& o, const std::string& command) {
   Progress::Options po;
   po.mode = o.quiet ? Progress::Mode::quiet : Progress::Mode::automatic;
   progress = std::make_unique<Progress>(po);
+  if (o.profile || profile_from_environment()) profile = std::make_unique<Profile>();
 }
 
 StageContext Session::context(const std::string& sub) const {
@@ -67,6 +71,7 @@ StageContext Session::context(const std::string& sub) const {
   c.checkpoint_every_s = config.output.checkpoint_every_s;
   c.progress = progress.get();
   c.log = log.get();
+  c.profile = profile.get();
   return c;
 }
 

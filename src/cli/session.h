@@ -25,6 +25,7 @@ struct CommonOptions {
   bool quiet = false;
   bool strict_geometry = false;  // a box too short for the fault's analysis windows is an error
   double checkpoint_every_s = -1;  // overrides output.checkpoint_every_s
+  bool profile = false;     // print where each stage's time goes (also SCARP_PROFILE=1)
 };
 
 void add_common_options(CLI::App* cmd, CommonOptions& o);
@@ -35,6 +36,7 @@ class Session {
   ExperimentConfig config;
   std::unique_ptr<Progress> progress;
   std::unique_ptr<RunLog> log;
+  std::unique_ptr<Profile> profile;  // --profile (null: off)
   // A stage's context, writing into <output dir>/<sub>.
   StageContext context(const std::string& sub) const;
   std::string root() const { return config.output.dir; }

@@ -43,11 +43,17 @@ struct WallScratch {
 
 // Small worlds run on one thread (Settings::serial_below): there the barriers cost more than
 // the work.  Results do not depend on the thread count, so this changes only the speed.
-int World::nthreads() const {
+int World::max_threads() const {
   if (x_.size() < settings_.serial_below) return 1;
   constexpr int kMaxThreads = 256;
   const int want = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
   return std::clamp(want, 1, kMaxThreads);
+}
+
+int World::nthreads() const {
+  const int want = max_threads();
+  if (!governed()) return want;
+  return std::min(want, governor_.threads());
 }
 
 std::size_t World::add_ball(double x, double y, double r, const BallMaterial& mat, int tag,
@@ -144,6 +150,7 @@ void World::set_ball_velocity(std::size_t i, double vx, double vy, double w) {
 }
 
 void World::refresh_hot() {
+  const Profile::Scope timed(profile_, "hot records");
   const std::size_t n = size();
   hot_.resize(n);
   acc_.resize(n);
@@ -255,6 +262,7 @@ void World::remove_balls(const std::vector<char>& remove) {
 // than skin/2 (or a ball plus a wall more than skin) since the last build.  Shear history moves
 // from the old rows to the new ones by a search of the (short) old rows of the same ball.
 void World::rebuild_lists() {
+  const Profile::Scope timed(profile_, "neighbour lists");
   const std::size_t n = size();
   const double skin = settings_.skin;
   ++rebuilds_;
@@ -454,20 +462,24 @@ void World::ensure_lanes(int lanes) {
   if (!lane_shares_.empty()) lanes = std::min(lanes, static_cast<int>(lane_shares_.size()));
   const auto T = static_cast<std::size_t>(lanes);
   if (!lanes_stale_ && lanes_.size() == T) return;
+  const Profile::Scope timed(profile_, "lane split");
   constexpr double kBallWeight = 4.0;  // a ball's motion costs about four pair forces
   auto weight = [&](std::size_t b) {  // the estimated cost of ball b: its pairs and its motion
     return static_cast<double>(prow_[b + 1] - prow_[b] + crow_[b + 1] - crow_[b]) + kBallWeight;
   };
   const std::size_t n = size();
   // measured speed of the last lanes (weight per second), smoothed
-  if (lanes_.size() == T && lane_speed_.size() == T) {
-    for (std::size_t L = 0; L < T; ++L)
+  if (lane_speed_.size() == lanes_.size()) {
+    for (std::size_t L = 0; L < lanes_.size(); ++L)
       if (lanes_[L].seconds > 0.0 && lanes_[L].steps >= 50) {
         const double v = lanes_[L].weight * static_cast<double>(lanes_[L].steps) / lanes_[L].seconds;
         lane_speed_[L] = lane_speed_[L] > 0.0 ? 0.5 * (lane_speed_[L] + v) : v;
       }
-  } else {
-    lane_speed_.assign(T, 0.0);
+  }
+  if (lanes_.size() != T) {  // another lane count (the governor's): keep these speeds for its return
+    if (lane_speed_saved_.size() <= std::max(T, lanes_.size())) lane_speed_saved_.resize(std::max(T, lanes_.size()) + 1);
+    if (!lanes_.empty()) lane_speed_saved_[lanes_.size()] = lane_speed_;
+    lane_speed_ = lane_speed_saved_[T].size() == T ? lane_speed_saved_[T] : std::vector<double>(T, 0.0);
   }
   std::vector<double> share(T, 1.0);
   if (!lane_shares_.empty()) {
@@ -561,6 +573,7 @@ void World::ensure_lists() {
 // The friction (the smaller) of every candidate pair, cached because it changes only when the
 // balls' does.  (The contact stiffness is computed in the kernel from the hot records.)
 void World::refresh_pair_params() {
+  const Profile::Scope timed(profile_, "pair parameters");
   const std::size_t n = size();
   pmu_.resize(pj_.size());
   cmu_.resize(cj_.size());
@@ -650,6 +663,7 @@ double World::dt_from_lanes(double safety, const Slot* minima, std::size_t lanes
 void World::refresh_dt() {
   ensure_lists();
   ensure_lanes(nthreads());
+  const Profile::Scope timed(profile_, "time-step refresh");
   const std::size_t T = lanes_.size();
   kt_.resize(size());
   kr_.resize(size());
@@ -684,7 +698,7 @@ double World::dt() {
 // Forces and motion of one lane's balls for one step; returns the lane's largest squared
 // displacement since the last list build.
 double World::lane_step(std::size_t lane, double h, double gy, bool record, int parity,
-                        const Wall* walls, const Group* groups) {
+                        const Wall* walls, const Group* groups, double* pairs_done_at) {
   Lane& ln = lanes_[lane];
   kernel::Hot* __restrict HOT = hot_.data();
   kernel::Acc* __restrict ACC = acc_.data();
@@ -709,6 +723,7 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
     kernel::accumulate_pairs_scalar(HOT, ACC, internal, k0, k1, h);
   owned(own, internal, nullptr, k1, k2 - k1, nullptr, h);
   owned(own, cross, ln.cross.data(), 0, ln.cross.size(), ln.cross_fs.data(), h);
+  if (pairs_done_at) *pairs_done_at = omp_get_wtime();
 
   // --- ball loop: walls, gravity, damping, motion ---
   double* __restrict VX = vx_.data();
@@ -807,10 +822,25 @@ long World::advance(long nsteps, double h) {
   const double skin = settings_.skin;
   const bool fixed = settings_.fixed_dt > 0;
   long done = 0;
+  // --profile: each thread's time in the parts of a step; the rest of the region is waiting
+  struct alignas(64) ThreadTimes { double pairs = 0, motion = 0, dt = 0; long dt_refreshes = 0; };
+  const bool prof = profile_ != nullptr;
+  std::vector<ThreadTimes> times(prof ? T : 0);
+  const double region_t0 = prof ? omp_get_wtime() : 0.0;
+  // waiting that sleeps after a short spin (engine/threads.h); OpenMP's own when the team is
+  // smaller than asked
+  SpinSleepBarrier barrier(static_cast<int>(T));
 #pragma omp parallel num_threads(static_cast<int>(T))
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nth = static_cast<std::size_t>(omp_get_num_threads());
+    auto sync = [&] {
+      if (nth == T) {
+        barrier.arrive_and_wait();
+      } else {
+#pragma omp barrier
+      }
+    };
     std::vector<Wall>& wl = walls[t];
     std::vector<Group>& gr = groups[t];
     std::vector<double>& wd = wdisp[t];
@@ -827,8 +857,10 @@ long World::advance(long nsteps, double h) {
         // the list check of ensure_lists(), on the displacements of the step just done
         if (list_expired(max_slot(s - 1), wd, skin)) break;
         if (!fixed && age >= settings_.dt_refresh_steps) {
+          const double a = prof ? omp_get_wtime() : 0.0;
           for (std::size_t L = t; L < T; L += nth) slots_[2 * T + L].v = lane_dt_min(L, wl.data());
-#pragma omp barrier
+          if (prof) times[t].dt += omp_get_wtime() - a, ++times[t].dt_refreshes;
+          sync();
           step_h = dt_from_lanes(settings_.dt_safety, slots_.data() + 2 * T, T);
           age = 0;
         }
@@ -836,10 +868,13 @@ long World::advance(long nsteps, double h) {
       const bool record = s + 1 == nsteps;
       for (std::size_t L = t; L < T; L += nth) {
         const double t0 = omp_get_wtime();
-        slots_[static_cast<std::size_t>(s & 1) * T + L].v =
-            lane_step(L, step_h, gy, record, static_cast<int>(s & 1), wl.data(), gr.data());
-        lanes_[L].seconds += omp_get_wtime() - t0;  // (timing steers the split only)
+        double mid = t0;
+        slots_[static_cast<std::size_t>(s & 1) * T + L].v = lane_step(
+            L, step_h, gy, record, static_cast<int>(s & 1), wl.data(), gr.data(), prof ? &mid : nullptr);
+        const double t1 = omp_get_wtime();
+        lanes_[L].seconds += t1 - t0;  // (timing steers the split only)
         ++lanes_[L].steps;
+        if (prof) times[t].pairs += mid - t0, times[t].motion += t1 - mid;
       }
       // rigid wall groups translate with their prescribed velocity
       for (std::size_t w = 0; w < wl.size(); ++w) {
@@ -869,7 +904,7 @@ long World::advance(long nsteps, double h) {
       }
       clock += step_h;
       ++age;
-#pragma omp barrier
+      sync();
     }
     if (t == 0) {
       walls_ = wl;
@@ -883,19 +918,36 @@ long World::advance(long nsteps, double h) {
       done = s;
     }
   }
+  if (prof) {
+    const double wall = omp_get_wtime() - region_t0;
+    ThreadTimes mean;
+    for (const ThreadTimes& x : times) mean.pairs += x.pairs, mean.motion += x.motion, mean.dt += x.dt;
+    const double nt = static_cast<double>(T);
+    profile_->add("pair forces", mean.pairs / nt, done);
+    profile_->add("motion, walls, gravity", mean.motion / nt, done);
+    profile_->add("time-step refresh", mean.dt / nt, times[0].dt_refreshes);
+    profile_->add("barriers, region start", wall - (mean.pairs + mean.motion + mean.dt) / nt);
+    profile_->count("steps", done);
+  }
   // rebalance on the measured speeds, once they are worth a decision
   if (T > 1 && lane_shares_.empty() && lanes_[0].steps >= kRebalanceSteps / 4) lanes_stale_ = true;
   return done;
 }
 
 void World::step(long nsteps) {
+  if (governor_.max_threads() != max_threads()) governor_ = ThreadGovernor(max_threads());
   long done = 0;
   while (done < nsteps) {
+    const bool governed_now = governed();
+    const double t0 = governed_now ? omp_get_wtime() : 0.0;
     ensure_lists();
     const double h = dt();
     if (hot_dirty_ || hot_.size() != size()) refresh_hot();
     ensure_lanes(nthreads());
-    done += advance(nsteps - done, h);
+    const long chunk = governed_now ? std::min(nsteps - done, governor_.steps_left()) : nsteps - done;
+    const long d = advance(chunk, h);
+    done += d;
+    if (governed_now) governor_.report(d, omp_get_wtime() - t0);
   }
 }
 

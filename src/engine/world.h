@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "engine/pair_kernel.h"
+#include "engine/profile.h"
+#include "engine/threads.h"
 #include "engine/wall.h"
 
 namespace scarp {
@@ -159,10 +161,21 @@ class World {
   // The balls of each lane as last built (for reports and tests).
   std::vector<std::size_t> lane_sizes() const;
   void set_serial_below(std::size_t n) { settings_.serial_below = n; }
+  // The thread governor (engine/threads.h): on (the default), a run uses fewer of its threads
+  // while that is faster (a busy machine); off, always Settings::threads.  Never a result.
+  void set_adaptive_threads(bool on) { govern_threads_ = on; }
+  int threads_in_use() const { return nthreads(); }
+  const ThreadGovernor& thread_governor() const { return governor_; }
+  // Replaces the governor (tests: probes every few steps); one for another thread count is
+  // replaced by a default one at the next step.
+  void set_thread_governor(const ThreadGovernor& g) { governor_ = g; }
 
   std::size_t pair_capacity() const { return pj_.size() + cj_.size(); }  // candidate pairs
   std::size_t cross_pairs() const { return cj_.size(); }
   long rebuild_count() const { return rebuilds_; }
+  // Reports where the steps' time goes to `p` (null: off, the default).  The world does not
+  // own it; timing never changes a result.
+  void set_profile(Profile* p) { profile_ = p; }
 
  private:
   void add_group_of(const Wall& w);
@@ -171,17 +184,20 @@ class World {
   void reset_cross_outputs();
   void refresh_pair_params();
   void refresh_dt();
-  int nthreads() const;
+  int max_threads() const;  // the threads the settings ask for
+  int nthreads() const;      // the threads the governor uses now (at most max_threads())
+  bool governed() const { return govern_threads_ && lane_shares_.empty() && governor_.max_threads() > 1; }
   struct Group { double vx = 0, vy = 0, dx = 0, dy = 0; };
   void ensure_lanes(int lanes);
   double lane_dt_min(std::size_t lane, const Wall* walls);
   double lane_step(std::size_t lane, double h, double gy, bool record, int parity,
-                   const Wall* walls, const Group* groups);
+                   const Wall* walls, const Group* groups, double* pairs_done_at);
   long advance(long nsteps, double h);
   template <class F>
   void for_each_touching_pair(F&& f) const;
 
   Settings settings_;
+  Profile* profile_ = nullptr;
   double time_ = 0;
   long steps_ = 0;
   long rebuilds_ = 0;
@@ -254,6 +270,9 @@ class World {
   bool lanes_stale_ = true;
   std::vector<double> lane_speed_;  // per lane index: smoothed weight per second
   std::vector<double> lane_shares_;  // set_lane_shares
+  std::vector<std::vector<double>> lane_speed_saved_;  // lane_speed_ by lane count
+  ThreadGovernor governor_;          // how many threads the next steps use (engine/threads.h)
+  bool govern_threads_ = true;
   std::vector<int> halo_slot_;
   std::vector<kernel::Hot> halo_;
   std::size_t halo_n_ = 0;

@@ -62,6 +62,9 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.candidate_pairs = w.pair_capacity();
   r.cross_pairs = w.cross_pairs();
   r.lane_balls = w.lane_sizes();
+  r.threads_in_use = w.threads_in_use();
+  r.thread_switches = w.thread_governor().switches();
+  r.thread_probes = w.thread_governor().probes();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   r.peak_rss_bytes_per_particle =
@@ -78,6 +81,8 @@ std::string to_json(const BenchResult& r) {
     << ", \"mean_contacts\": " << r.mean_contacts
     << ", \"peak_rss_bytes_per_particle\": " << r.peak_rss_bytes_per_particle
     << ", \"rebuilds\": " << r.rebuilds << ", \"unbalanced_ratio\": " << r.unbalanced_ratio
+    << ", \"threads_in_use\": " << r.threads_in_use
+    << ", \"thread_switches\": " << r.thread_switches << ", \"thread_probes\": " << r.thread_probes
     << ", \"lane_balls\": [";
   for (std::size_t L = 0; L < r.lane_balls.size(); ++L) o << (L ? ", " : "") << r.lane_balls[L];
   o << "]}";

@@ -30,6 +30,8 @@ struct BenchResult {
   std::size_t candidate_pairs = 0, cross_pairs = 0;
   double unbalanced_ratio = 0;
   std::vector<std::size_t> lane_balls;  // the balls of each thread's lane at the end
+  int threads_in_use = 0;               // the thread governor's choice at the end
+  long thread_switches = 0, thread_probes = 0;
 };
 
 BenchResult run_benchmark(const BenchOptions& opt);

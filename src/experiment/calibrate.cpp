@@ -1,7 +1,6 @@
 #include "experiment/calibrate.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include "analysis/calibration.h"
 #include "analysis/profile.h"
 #include "engine/errors.h"
+#include "engine/profile.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/consolidate.h"
@@ -25,11 +25,6 @@
 namespace scarp {
 
 namespace {
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -279,7 +274,7 @@ Json numbers(const std::vector<double>& v, double scale = 1.0) {
 
 CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
                               const CalibrateOptions& o) {
-  const double t0 = now_s();
+  const double t0 = wall_seconds();
   std::filesystem::create_directories(ctx.dir);
   const CalibrationConfig& cal = c.calibration;
   const std::vector<double>& G = c.consolidation.g_levels;
@@ -419,7 +414,7 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
                "m sweep at Kn0 " + kn0_text(cal.kn0_for_m_sweep) + " (cf. paper Fig. 16)", c);
     if (r.measured_source != "eq2") draw_measured_fit(ctx.dir + "/measured_fit", r, g0);
   }
-  r.seconds = now_s() - t0;
+  r.seconds = wall_seconds() - t0;
 
   // summary.json
   const AnalyticCalibration& a = r.analytic;

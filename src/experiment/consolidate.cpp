@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 #include "analysis/calibration.h"
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
+#include "engine/profile.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/generate.h"
@@ -123,11 +123,6 @@ namespace {
 
 using analysis::kNaN;
 using analysis::StressSample;
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // ----- checkpoint payload: text header, then the World state -----
 
@@ -580,7 +575,7 @@ void write_summary(const std::string& path, const ExperimentConfig& c, const Con
 
 ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
                                   const ConsolidateOptions& o) {
-  const double t0 = now_s();
+  const double t0 = wall_seconds();
   std::filesystem::create_directories(ctx.dir);
   const ConsolidationConfig& cc = c.consolidation;
   if (cc.g_levels.empty()) throw InputError("consolidation.g_levels is empty");
@@ -622,6 +617,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   const double top = 3.0 * info.height_m + 0.05;
   const std::string where = ctx.dir + "/" + o.stage;
 
+  const StageProfiler profiler(ctx, o.stage);
   Checkpointer ckpt(ctx, "consolidate", "consolidate");
   LevelState p;
   World w;
@@ -664,6 +660,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     }
   }
   w.set_threads(c.threads);
+  w.set_profile(profiler.get());
   r.disks = static_cast<long>(w.size());
 
   SettleOptions so;
@@ -676,10 +673,10 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   so.guards.y_max = top;
   so.guards.margin_m = 0.01;
 
-  double level_t0 = now_s() - p.level_seconds;
+  double level_t0 = wall_seconds() - p.level_seconds;
   auto save_now = [&](bool force) {
     ckpt.maybe([&] {
-      p.level_seconds = now_s() - level_t0;
+      p.level_seconds = wall_seconds() - level_t0;
       return encode(p, w);
     }, w.step_count(), force);
   };
@@ -696,7 +693,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
       apply_depth_stiffness(w, law);
       p.started = true;
       p.level_start_step = w.step_count();
-      level_t0 = now_s();
+      level_t0 = wall_seconds();
       // the rest window in steps, a multiple of the ratio checks, from this level's first dt
       p.rest_window_steps = 0;
       p.rest_last = kNaN;
@@ -748,7 +745,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     L.ratio = sr.ratio;
     L.steps = w.step_count() - p.level_start_step;
     L.rest_change_m = p.rest_window_steps > 0 ? rest.change : kNaN;
-    L.seconds = now_s() - level_t0;
+    L.seconds = wall_seconds() - level_t0;
 
     const std::vector<ContactRecord> contacts = w.contacts();
     const std::vector<double> ys =
@@ -829,9 +826,10 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     draw_bed(ctx.dir + "/bed_" + g_label(r.levels.back().g_level) + "g", w,
              "Bed at " + g_label(r.levels.back().g_level) + " g (" + std::to_string(w.size()) +
                  " disks), marker layers");
-  r.seconds = now_s() - t0;
+  r.seconds = wall_seconds() - t0;
   write_summary(ctx.dir + "/summary.json", c, r, spath, K0_eq8);
   ckpt.remove();
+  profiler.finish();
   ctx.event(o.stage, "done");
   return r;
 }

@@ -1,18 +1,20 @@
 #include "experiment/fault.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "analysis/bulk.h"
 #include "analysis/calibration.h"
 #include "analysis/surface.h"
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
+#include "engine/profile.h"
 #include "engine/guards.h"
 #include "engine/stiffness.h"
 #include "engine/world.h"
@@ -137,10 +139,6 @@ std::string find_fault_bed(const std::string& root, double g) {
 }
 
 namespace {
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::string num(double v) {
   std::ostringstream o;
@@ -460,7 +458,7 @@ FaultResult read_fault_result(const std::string& dir) {
 }
 
 FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const StageContext& ctx) {
-  const double t0 = now_s();
+  const double t0 = wall_seconds();
   fs::create_directories(ctx.dir);
   const double N = o.g_level;
   const std::string stage = fault_dir_name(N);
@@ -489,6 +487,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   r.scan_x_m = scan_x;
   r.bed = o.specimen.empty() ? find_fault_bed(c.output.dir, N) : o.specimen;
 
+  const StageProfiler prof(ctx, stage);
   Checkpointer ckpt(ctx, "fault", "fault");
   World w;
   FaultProgress p;
@@ -518,6 +517,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     install_fault_face(w, g);
   }
   w.set_threads(c.threads);
+  w.set_profile(prof.get());
   r.disks = static_cast<long>(w.size());
 
   // checks at absolute multiples of this many steps (fixed at the start: saved in the payload)
@@ -591,15 +591,13 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     p.start_step = w.step_count();
     p.start_time = w.time();
     p.started = true;
-    char msg[512];
-    std::snprintf(msg, sizeof msg,
-                  "%s speed %.4g m/s (%s), inertial number %.3g (limit %.3g; p = %.4g kPa at "
-                  "mid-depth, shear rate %.4g 1/s over a %.3g mm band)",
-                  p.speed.automatic ? "automatic" : "configured", p.speed.speed_m_s,
-                  p.speed.limit.c_str(), p.speed.inertial_number, c.fault.max_inertial_number,
-                  p.speed.mean_stress_Pa * 1e-3, p.speed.shear_rate_1_s,
-                  p.speed.band_width_m * 1e3);
-    ctx.event(stage, msg);
+    ctx.event(stage, fmt::format("{} speed {:.4g} m/s ({}), inertial number {:.3g} (limit {:.3g}; "
+                                 "p = {:.4g} kPa at mid-depth, shear rate {:.4g} 1/s over a "
+                                 "{:.3g} mm band)",
+                                 p.speed.automatic ? "automatic" : "configured", p.speed.speed_m_s,
+                                 p.speed.limit, p.speed.inertial_number,
+                                 c.fault.max_inertial_number, p.speed.mean_stress_Pa * 1e-3,
+                                 p.speed.shear_rate_1_s, p.speed.band_width_m * 1e3));
     if (!p.speed.automatic && p.speed.inertial_number > c.fault.max_inertial_number && ctx.log)
       ctx.log->warning(stage, "the configured speed gives an inertial number above "
                               "fault.max_inertial_number: the result may depend on the speed");
@@ -623,6 +621,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     ctx.progress->begin(pstage, w.step_count(), current_throw(w, uy) / c.fault.throw_m);
 
   auto capture = [&](std::size_t k) {
+    const Profile::Scope timed(ctx.profile, "captures (surface scan, markers)");
     FaultCapture cap;
     cap.target_m = plan[k].throw_m;
     cap.throw_m = current_throw(w, uy);
@@ -651,8 +650,14 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     need = std::max(1L, need);
     w.step(std::min(boundary - s, need));
     if (w.step_count() == boundary) {
-      check_world(w, guards, stage, &hist);
-      apply_depth_stiffness(w, law);
+      {
+        const Profile::Scope timed(ctx.profile, "guards");
+        check_world(w, guards, stage, &hist);
+      }
+      {
+        const Profile::Scope timed(ctx.profile, "stiffness refresh (Eq. 13)");
+        apply_depth_stiffness(w, law);
+      }
       const double h = current_throw(w, uy);
       if (ctx.progress) ctx.progress->throw_m(w.step_count(), h, c.fault.throw_m, c.specimen.height_m);
       while (p.captures.size() < plan.size() &&
@@ -666,6 +671,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   if (ctx.progress) ctx.progress->end();
 
   // ----- outputs -----
+  const double t_outputs = wall_seconds();
   r.captures = p.captures;
   r.final_throw_m = current_throw(w, uy);
   w.group_displacement(kBlockGroup, r.block_dx_m, r.block_dy_m);
@@ -709,14 +715,15 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     write_pvd(ctx.dir + "/particles.pvd", e);
   }
   save_specimen(ctx.dir + "/specimen.scarp", w, fault_specimen_info(c, stage, fp, N, w));
-  r.seconds = now_s() - t0;
+  r.seconds = wall_seconds() - t0;
   write_fault_summary(c, r);
   write_done(ctx.dir + "/fault.done", r);
   ckpt.remove();
-  char msg[256];
-  std::snprintf(msg, sizeof msg, "done: throw %.3f mm in %ld steps (%.4g s simulated), %zu captures",
-                r.final_throw_m * 1e3, r.steps_fault, r.simulated_time_s, r.captures.size());
-  ctx.event(stage, msg);
+  if (ctx.profile) ctx.profile->add("outputs (files, figures)", wall_seconds() - t_outputs);
+  prof.finish();
+  ctx.event(stage, fmt::format("done: throw {:.3f} mm in {} steps ({:.4g} s simulated), {} captures",
+                               r.final_throw_m * 1e3, r.steps_fault, r.simulated_time_s,
+                               r.captures.size()));
   return r;
 }
 

@@ -1,7 +1,6 @@
 #include "experiment/generate.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -122,13 +121,14 @@ void place_layer(World& w, const BallMaterial& mat, const std::vector<double>& r
 }  // namespace
 
 GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = wall_seconds();
   std::filesystem::create_directories(ctx.dir);
   const SpecimenConfig& sp = c.specimen;
   const DepthStiffness law = depth_stiffness_from(c.contact);
   const double stack_top = sp.layers * sp.layer_thickness_m;
   const BedWindow win = central_window(sp.box_left_m, sp.box_right_m, c.consolidation.central_fraction);
 
+  const StageProfiler prof(ctx, "generate");
   Checkpointer ckpt(ctx, "generate", "generate");
   World w;
   int phase = 1;
@@ -165,6 +165,7 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
     ctx.event("generate", "placed " + std::to_string(w.size()) + " disks in " +
                               std::to_string(sp.layers) + " layers");
   }
+  w.set_profile(prof.get());
   auto save = [&](long) {
     ckpt.maybe([&] {
       std::ostringstream o;
@@ -249,9 +250,10 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   info.surface_m = bm.surface_m;
   info.seed = sp.seed;
   save_specimen(r.specimen_path, w, info);
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = wall_seconds() - t0;
   write_generate_outputs(c, ctx.dir, w, r);
   ckpt.remove();
+  prof.finish();
   ctx.event("generate", "done: " + std::to_string(r.disks) + " disks");
   return r;
 }

@@ -1,6 +1,5 @@
 #include "experiment/stage.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,17 +7,12 @@
 
 #include "engine/errors.h"
 #include "engine/world.h"
+#include "io/atomic_file.h"
 #include "io/checkpoint.h"
 #include "io/progress.h"
 #include "io/run_log.h"
 
 namespace scarp {
-
-namespace {
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
 
 void StageContext::event(const std::string& stage, const std::string& text) const {
   if (log) log->event(stage, text);
@@ -26,11 +20,12 @@ void StageContext::event(const std::string& stage, const std::string& text) cons
 }
 
 Checkpointer::Checkpointer(const StageContext& ctx, std::string stem, std::string kind)
-    : ctx_(ctx), stem_(std::move(stem)), kind_(std::move(kind)), last_(now_s()) {}
+    : ctx_(ctx), stem_(std::move(stem)), kind_(std::move(kind)), last_(wall_seconds()) {}
 
 void Checkpointer::maybe(const std::function<std::string()>& save, long step, bool force) {
-  const double t = now_s();
+  const double t = wall_seconds();
   if (!force && t - last_ < ctx_.checkpoint_every_s) return;
+  const Profile::Scope timed(ctx_.profile, "checkpoints");
   save_checkpoint(ctx_.dir, stem_, kind_, save());
   last_ = t;
   if (ctx_.after_checkpoint) ctx_.after_checkpoint(step);
@@ -58,8 +53,15 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
     const long s = w.step_count();
     const long next = (s / o.check_every + 1) * o.check_every;  // absolute multiples
     w.step(next - s);
-    check_world(w, o.guards, o.stage, &hist);
-    if (o.stiffness) apply_depth_stiffness(w, *o.stiffness);
+    {
+      const Profile::Scope timed(ctx.profile, "guards");
+      check_world(w, o.guards, o.stage, &hist);
+    }
+    if (o.stiffness) {
+      const Profile::Scope timed(ctx.profile, "stiffness refresh (Eq. 13)");
+      apply_depth_stiffness(w, *o.stiffness);
+    }
+    const double tc = ctx.profile ? wall_seconds() : 0.0;
     const Diagnostics d = w.diagnostics();
     const double ratio = d.unbalanced_ratio;
     if (ctx.progress) ctx.progress->ratio(w.step_count(), ratio, o.ratio_target);
@@ -77,6 +79,7 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
         o.rest->last = m;
       }
     }
+    if (ctx.profile) ctx.profile->add("equilibrium checks", wall_seconds() - tc);
     if (ratio < o.ratio_target && d.coordination >= o.min_coordination && rest)
       return {w.step_count() - start, ratio};
     if (w.step_count() - start >= o.max_steps) {
@@ -89,6 +92,19 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
     // not converged: this boundary is a safe point to resume from
     if (checkpoint) checkpoint(w.step_count());
   }
+}
+
+StageProfiler::StageProfiler(const StageContext& ctx, std::string stage)
+    : ctx_(ctx), stage_(std::move(stage)), t0_(wall_seconds()) {
+  if (ctx_.profile) ctx_.profile->clear();
+}
+
+void StageProfiler::finish() const {
+  if (!ctx_.profile) return;
+  const std::string table = ctx_.profile->table(stage_, wall_seconds() - t0_);
+  write_file_atomic(ctx_.dir + "/profile.txt", table);
+  std::fputs(table.c_str(), stdout);  // (stdout: the progress line is on stderr)
+  std::fflush(stdout);
 }
 
 std::string kv_line(const std::string& key, double v) {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/guards.h"
+#include "engine/profile.h"
 #include "engine/stiffness.h"
 
 namespace scarp {
@@ -27,6 +28,7 @@ struct StageContext {
   double checkpoint_every_s = 60;  // wall-clock seconds between checkpoints (0 = every check)
   Progress* progress = nullptr;    // may be null (quiet)
   RunLog* log = nullptr;           // may be null
+  Profile* profile = nullptr;      // --profile: where the stage's time goes (null: off)
   // Test hook: called after each checkpoint is written with the world's step count.
   std::function<void(long)> after_checkpoint;
 
@@ -48,6 +50,21 @@ class Checkpointer {
   const StageContext& ctx_;
   std::string stem_, kind_;
   double last_ = -1e300;
+};
+
+// The --profile table of one stage; a no-op when the context has no profile.  It clears the
+// profile when the stage starts, and finish() prints the table with the stage's wall time and
+// writes it to <stage dir>/profile.txt.
+class StageProfiler {
+ public:
+  StageProfiler(const StageContext& ctx, std::string stage);
+  Profile* get() const { return ctx_.profile; }
+  void finish() const;
+
+ private:
+  const StageContext& ctx_;
+  std::string stage_;
+  double t0_;
 };
 
 // An extra equilibrium criterion for settle(): a measure of the world (e.g. the mean surface

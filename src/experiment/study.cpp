@@ -1,13 +1,13 @@
 #include "experiment/study.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
+#include "engine/profile.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/calibrate.h"
@@ -22,10 +22,6 @@ namespace scarp {
 namespace fs = std::filesystem;
 
 namespace {
-
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // A stage folder the study finished records the fingerprint of what it depends on (the whole
 // experiment, or stage_fingerprint for the bed's two stages); a finished stage is reused only
@@ -76,7 +72,7 @@ GenerateResult read_generate_result(const ExperimentConfig& c, const std::string
 }
 
 StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
-  const double t0 = now_s();
+  const double t0 = wall_seconds();
   StudyResult r;
   const std::string fp = fingerprint(c);
   const std::size_t nstages =
@@ -146,7 +142,7 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   // 5. analysis and report
   announce("analyze and report");
   r.analysis = analyze_study(c, sub_context(base, "analyze"));
-  r.seconds = now_s() - t0;
+  r.seconds = wall_seconds() - t0;
   r.report_path = write_study_report(c, r);
   base.event("run", "report: " + r.report_path);
   return r;

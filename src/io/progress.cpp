@@ -1,8 +1,9 @@
 #include "io/progress.h"
 
+#include "engine/profile.h"
+
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -35,10 +36,7 @@ Progress::Progress(Options options) : opt_(std::move(options)) {
       std::fflush(stderr);
     };
   if (!opt_.clock)
-    opt_.clock = [] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-          .count();
-    };
+    opt_.clock = wall_seconds;
 }
 
 Progress::~Progress() {

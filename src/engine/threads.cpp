@@ -1,0 +1,87 @@
+#include "engine/threads.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace scarp {
+
+namespace {
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+// Spins before sleeping: tens of microseconds, longer than a balanced step's imbalance and
+// shorter than a scheduler's time slice.
+constexpr int kSpins = 2000;
+}  // namespace
+
+void SpinSleepBarrier::arrive_and_wait() {
+  const std::uint32_t gen = generation_.load(std::memory_order_acquire);
+  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) {
+    arrived_.store(0, std::memory_order_relaxed);  // before the release below: the next round
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    return;
+  }
+  for (int k = 0; k < kSpins; ++k) {
+    if (generation_.load(std::memory_order_acquire) != gen) return;
+    cpu_relax();
+  }
+  while (generation_.load(std::memory_order_acquire) == gen) generation_.wait(gen, std::memory_order_acquire);
+}
+
+ThreadGovernor::ThreadGovernor(int max, Options o)
+    : max_(std::max(1, max)), o_(o), current_(max_), stretch_(o.run_steps) {}
+
+long ThreadGovernor::steps_left() const {
+  if (max_ == 1) return std::numeric_limits<long>::max();
+  const long chunk = probing_ ? o_.probe_steps : o_.run_steps;
+  return std::max(1L, chunk - chunk_steps_);
+}
+
+void ThreadGovernor::start_probe() {
+  const bool up = current_ < max_, down = current_ > 1;
+  int dir = up && down ? -last_direction_ : (up ? 1 : -1);
+  probe_ = current_ + dir;
+  last_direction_ = dir;
+  probing_ = true;
+  chunk_steps_ = 0;
+  chunk_seconds_ = 0;
+}
+
+void ThreadGovernor::report(long steps, double seconds) {
+  if (max_ == 1 || steps <= 0) return;
+  chunk_steps_ += steps;
+  chunk_seconds_ += seconds;
+  if (probing_) {
+    if (chunk_steps_ < o_.probe_steps) return;
+    const double rate = static_cast<double>(chunk_steps_) / std::max(chunk_seconds_, 1e-12);
+    ++probes_;
+    probing_ = false;
+    if (rate > run_rate_ * (1.0 + o_.margin)) {
+      current_ = probe_;
+      ++switches_;
+      stretch_ = o_.run_steps;
+      settled_rate_ = 0;
+    } else {
+      stretch_ = std::min(2 * stretch_, o_.max_run_steps);
+      settled_rate_ = run_rate_;
+    }
+    since_probe_ = 0;
+    chunk_steps_ = 0;
+    chunk_seconds_ = 0;
+    return;
+  }
+  if (chunk_steps_ < o_.run_steps) return;
+  run_rate_ = static_cast<double>(chunk_steps_) / std::max(chunk_seconds_, 1e-12);
+  since_probe_ += chunk_steps_;
+  chunk_steps_ = 0;
+  chunk_seconds_ = 0;
+  const bool changed = settled_rate_ > 0 && std::abs(run_rate_ / settled_rate_ - 1.0) > o_.change;
+  if (changed) stretch_ = o_.run_steps;
+  if (changed || since_probe_ >= stretch_) start_probe();
+}
+
+}  // namespace scarp

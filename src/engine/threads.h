@@ -1,0 +1,75 @@
+// Sharing the cores: how a run waits for its threads, and how many it uses.
+//
+// A step ends at a barrier: every thread waits for the slowest.  On a machine where another
+// process is busy (a browser, a build, a second sweep member), a thread that shares a core is
+// descheduled for whole time slices, and a thread that spins while it waits takes the core from
+// the one it waits for.  So the barrier spins only briefly and then sleeps, and the governor
+// measures the run's speed on each thread count and moves to the faster one.  Neither changes
+// a result: the lanes make every thread count bit-identical, and timing only decides who
+// computes what.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+namespace scarp {
+
+// A barrier for the threads of one OpenMP team: a short spin (a step's imbalance is a few
+// microseconds), then a sleep on the generation counter (futex), so a waiting thread gives its
+// core to whoever needs it.  Acquire/release on the counters order the lanes' writes.
+class SpinSleepBarrier {
+ public:
+  explicit SpinSleepBarrier(int threads) : n_(static_cast<std::uint32_t>(threads)) {}
+  void arrive_and_wait();
+
+ private:
+  const std::uint32_t n_;
+  alignas(64) std::atomic<std::uint32_t> arrived_{0};
+  alignas(64) std::atomic<std::uint32_t> generation_{0};
+};
+
+// Chooses the thread count of the next stretch of steps from the measured speeds.  It runs on
+// `max` threads, measuring its speed over chunks of `run_steps`; after a stretch it probes a neighbouring count (one fewer, or,
+// below max, one more first) for `probe_steps`, and keeps the probe's count when that was
+// faster by more than `margin`.  A probe that loses doubles the stretch before the next one (up
+// to `max_run_steps`), so a quiet machine pays under 1 % for the probes; a change of the
+// measured speed by more than `change` restarts the probing at once.
+class ThreadGovernor {
+ public:
+  struct Options {
+    long run_steps = 1000;
+    long probe_steps = 300;
+    long max_run_steps = 32000;
+    double margin = 0.03;
+    double change = 0.25;
+  };
+  explicit ThreadGovernor(int max = 1) : ThreadGovernor(max, Options{}) {}
+  ThreadGovernor(int max, Options o);
+
+  int threads() const { return probing_ ? probe_ : current_; }
+  int max_threads() const { return max_; }
+  // The next stretch may run up to this many steps before report() should be called.
+  long steps_left() const;
+  // `steps` steps took `seconds` on threads() threads.
+  void report(long steps, double seconds);
+  long switches() const { return switches_; }
+  long probes() const { return probes_; }
+
+ private:
+  void start_probe();
+  int max_;
+  Options o_;
+  int current_;
+  bool probing_ = false;
+  int probe_ = 0;
+  int last_direction_ = -1;
+  long stretch_ = 0;          // steps between probes
+  long since_probe_ = 0;      // steps on current_ since the last probe
+  long chunk_steps_ = 0;      // measured in this chunk (run_steps, or the probe)
+  double chunk_seconds_ = 0;
+  double run_rate_ = 0;       // steps per second on current_, last stretch
+  double settled_rate_ = 0;   // the run rate when the last probe lost (for `change`)
+  long switches_ = 0, probes_ = 0;
+};
+
+}  // namespace scarp

@@ -1,0 +1,134 @@
+// Sharing the cores (engine/threads.h): the barrier that sleeps after a short spin, and the
+// governor that picks the thread count from measured speeds.  The governor is tested on
+// constructed speeds (no clock); the world test checks that its switches never change a bit;
+// the loaded-core test is tests/serial/test_loaded_core.cpp (it needs the machine to itself).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <functional>
+#include <thread>
+#include <vector>
+
+#include "engine/threads.h"
+#include "engine/world.h"
+#include "physics_util.h"
+
+using namespace scarp;
+
+namespace {
+
+// Runs `steps` steps through the governor, each stretch timed by rate(threads) (steps/s).
+void drive(ThreadGovernor& g, long steps, const std::function<double(int)>& rate,
+           std::vector<int>* trace = nullptr) {
+  long done = 0;
+  while (done < steps) {
+    const long n = std::min(g.steps_left(), steps - done);
+    const int t = g.threads();
+    g.report(n, static_cast<double>(n) / rate(t));
+    if (trace) trace->push_back(t);
+    done += n;
+  }
+}
+
+}  // namespace
+
+TEST(ThreadGovernor, StaysOnAllThreadsOfAQuietMachineAndProbesRarely) {
+  ThreadGovernor g(2);
+  drive(g, 200000, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
+  EXPECT_EQ(g.threads(), 2);
+  EXPECT_EQ(g.switches(), 0);
+  // probes back off: 1000, 2000, ... 32000 steps apart, then every 32000
+  EXPECT_LE(g.probes(), 11);
+  EXPECT_GE(g.probes(), 5);
+}
+
+TEST(ThreadGovernor, MovesToFewerThreadsWhenTheyAreFasterWithinAFewHundredSteps) {
+  ThreadGovernor g(2);
+  // a busy core: two threads wait for the descheduled one at every step
+  drive(g, 1300, [](int t) { return t == 2 ? 600.0 : 1000.0; });
+  EXPECT_EQ(g.threads(), 1);
+  EXPECT_EQ(g.switches(), 1);
+}
+
+TEST(ThreadGovernor, ReturnsToAllThreadsWhenTheLoadLeaves) {
+  ThreadGovernor g(2);
+  drive(g, 5000, [](int t) { return t == 2 ? 600.0 : 1000.0; });
+  ASSERT_EQ(g.threads(), 1);
+  // the load is gone: two threads are faster again; one thread's speed did not change, so
+  // only the backed-off probes find it (at most max_run_steps + a probe later)
+  drive(g, 40000, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
+  EXPECT_EQ(g.threads(), 2);
+}
+
+TEST(ThreadGovernor, ClimbsToTheFastestCountOfMany) {
+  ThreadGovernor g(4);
+  // four threads on a machine with three free cores: three is fastest
+  const double rate[5] = {0, 1000, 1900, 2700, 1500};
+  drive(g, 200000, [&](int t) { return rate[t]; });
+  EXPECT_EQ(g.threads(), 3);
+}
+
+TEST(ThreadGovernor, OneThreadNeverProbes) {
+  ThreadGovernor g(1);
+  drive(g, 100000, [](int) { return 1000.0; });
+  EXPECT_EQ(g.threads(), 1);
+  EXPECT_EQ(g.probes(), 0);
+}
+
+TEST(SpinSleepBarrier, EveryThreadSeesEveryWriteOfTheRoundBefore) {
+  constexpr int kThreads = 3, kRounds = 3000;
+  SpinSleepBarrier b(kThreads);
+  std::vector<long> slot(kThreads, 0);
+  std::atomic<int> bad{0};
+  std::vector<std::thread> ts;
+  for (int t = 0; t < kThreads; ++t)
+    ts.emplace_back([&, t] {
+      for (int r = 1; r <= kRounds; ++r) {
+        slot[static_cast<std::size_t>(t)] = r;  // plain writes, ordered by the barrier
+        b.arrive_and_wait();
+        for (int u = 0; u < kThreads; ++u)
+          if (slot[static_cast<std::size_t>(u)] != r) ++bad;
+        b.arrive_and_wait();  // nobody writes round r+1 before everyone has read round r
+      }
+    });
+  for (std::thread& t : ts) t.join();
+  EXPECT_EQ(bad.load(), 0);
+}
+
+namespace {
+
+// A hexagonal pile of equal disks resting on a floor: cheap to build, quiet to step.
+World pile(int threads, int cols, int rows) {
+  World::Settings s;
+  s.g_level = 1.0;
+  s.threads = threads;
+  s.serial_below = 0;
+  World w(s);
+  const double r = 1e-3, width = 2.0 * r * (cols + 1);
+  w.add_wall(scarp::testing::wall(0.0, 0.0, width, 0.0, 0.0));
+  w.add_wall(scarp::testing::wall(width, 0.0, width, 1.0, 0.0));
+  w.add_wall(scarp::testing::wall(0.0, 1.0, 0.0, 0.0, 0.0));
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      w.add_ball(r * (2.0 * i + 1.0 + (j % 2)), r * (1.0 + 1.7320508075688772 * j), r * 0.999,
+                 scarp::testing::material(1e7, 0.5, 0.7));
+  return w;
+}
+
+}  // namespace
+
+TEST(ThreadGovernor, SwitchingThreadCountsMidRunChangesNoBit) {
+  World a = pile(1, 60, 40);
+  a.step(3000);
+  World b = pile(2, 60, 40);
+  ThreadGovernor::Options o;
+  o.run_steps = 40;  // probe every few dozen steps: many switches of the lane count
+  o.probe_steps = 15;
+  o.max_run_steps = 80;
+  o.margin = -1.0;  // every probe wins: the count alternates between 2 and 1
+  b.set_thread_governor(ThreadGovernor(2, o));
+  b.step(3000);
+  EXPECT_GT(b.thread_governor().switches(), 10);
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+}

@@ -1,0 +1,95 @@
+// A run beside a busy process (issue 14): the busy process is pinned to the second core and
+// the run's two OpenMP threads one per core, so the thread on the shared core gets about half
+// of it.  The run must notice: either it drops to one thread, or its lanes give the slowed
+// thread clearly less work.  What it chose is asserted, never how fast it ran.  Registered
+// with RUN_SERIAL: another test on the first core would load both.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+#include <pthread.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "engine/world.h"
+#include "engine/physics_util.h"
+
+using namespace scarp;
+
+namespace {
+
+World pile(int threads, int cols, int rows) {
+  World::Settings s;
+  s.g_level = 1.0;
+  s.threads = threads;
+  s.serial_below = 0;
+  World w(s);
+  const double r = 1e-3, width = 2.0 * r * (cols + 1);
+  w.add_wall(scarp::testing::wall(0.0, 0.0, width, 0.0, 0.0));
+  w.add_wall(scarp::testing::wall(width, 0.0, width, 1.0, 0.0));
+  w.add_wall(scarp::testing::wall(0.0, 1.0, 0.0, 0.0, 0.0));
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      w.add_ball(r * (2.0 * i + 1.0 + (j % 2)), r * (1.0 + 1.7320508075688772 * j), r * 0.999,
+                 scarp::testing::material(1e7, 0.5, 0.7));
+  return w;
+}
+
+// Pins OpenMP thread t of a 2-thread team to CPU t (cpus = nullptr: back to `all`).
+void pin_team(const cpu_set_t* all) {
+#pragma omp parallel num_threads(2)
+  {
+    cpu_set_t m;
+    CPU_ZERO(&m);
+    if (all) {
+      m = *all;
+    } else {
+      CPU_SET(omp_get_thread_num(), &m);
+    }
+    pthread_setaffinity_np(pthread_self(), sizeof m, &m);
+  }
+}
+
+}  // namespace
+
+TEST(ThreadGovernor, ALoadedCoreGetsLessWorkOrIsDropped) {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof mask, &mask) != 0 || CPU_COUNT(&mask) < 2 ||
+      !CPU_ISSET(0, &mask) || !CPU_ISSET(1, &mask))
+    GTEST_SKIP() << "needs CPUs 0 and 1";
+  const pid_t busy = fork();
+  ASSERT_GE(busy, 0);
+  if (busy == 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(1, &one);
+    sched_setaffinity(0, sizeof one, &one);
+    alarm(120);  // never outlive the test
+    volatile unsigned long k = 0;
+    for (;;) k = static_cast<unsigned long>(k) + 1;  // (a volatile read, then a write)
+  }
+  pin_team(nullptr);
+  World w = pile(2, 100, 60);
+  w.step(12000);
+  pin_team(&mask);
+  const std::vector<std::size_t> lanes = w.lane_sizes();
+  const int chosen = w.threads_in_use();
+  kill(busy, SIGKILL);
+  waitpid(busy, nullptr, 0);
+  std::printf("  threads in use %d, lanes", chosen);
+  for (const std::size_t n : lanes) std::printf(" %zu", n);
+  std::printf(", %ld probes, %ld switches\n", w.thread_governor().probes(),
+              w.thread_governor().switches());
+  if (chosen == 1) {
+    EXPECT_EQ(lanes.size(), 1u);
+  } else {
+    ASSERT_EQ(lanes.size(), 2u);
+    EXPECT_LT(static_cast<double>(lanes[1]), 0.8 * static_cast<double>(lanes[0]))
+        << "the thread on the loaded core kept as much work as the free one";
+  }
+}
