@@ -19,14 +19,23 @@ void register_bench(CLI::App& app) {
   c->add_option("--g-level", opt->g_level, "gravity as a multiple of 9.81 m/s^2")->capture_default_str();
   c->add_option("--threads", opt->threads, "OpenMP threads")->capture_default_str();
   c->add_option("--skin", opt->skin, "Verlet-list skin, m")->capture_default_str();
+  c->add_option("--case", opt->kind,
+                 "bed: the shared case (fixed step); fault: the fault stage on the shared bed "
+                 "(80 g, its own time step, refreshes and captures)")
+      ->capture_default_str();
+  c->add_option("--throw", opt->throw_m, "fault case: the throw to reach, m")->capture_default_str();
   c->add_flag("--json", *json, "print one JSON object");
   c->callback([opt, json] {
     const BenchResult r = run_benchmark(*opt);
     if (*json) {
       std::printf("%s\n", to_json(r).c_str());
     } else {
+      std::printf("case                 %s\n", r.kind.c_str());
       std::printf("particles            %zu\n", r.particles);
-      std::printf("steps                %ld (timed: %ld)\n", r.steps, r.steps - 1);
+      if (r.kind == "fault")
+        std::printf("steps                %ld (of block motion; timed: the stage)\n", r.steps);
+      else
+        std::printf("steps                %ld (timed: %ld)\n", r.steps, r.steps - 1);
       std::printf("threads              %d\n", r.threads);
       std::printf("loop time            %.3f s\n", r.seconds);
       std::printf("particle-steps/s     %.4g\n", r.particle_steps_per_s);
@@ -38,6 +47,9 @@ void register_bench(CLI::App& app) {
       std::printf("lanes (balls)       ");
       for (const std::size_t b : r.lane_balls) std::printf(" %zu", b);
       std::printf("  (split by the threads' measured speed)\n");
+      std::printf("threads in use       %d (%ld probes, %ld switches)\n", r.threads_in_use,
+                  r.thread_probes, r.thread_switches);
+      if (!r.profile.empty()) std::printf("%s", r.profile.c_str());
     }
   });
 }

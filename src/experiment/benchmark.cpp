@@ -4,15 +4,32 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
+#include "config/experiment.h"
 #include "engine/errors.h"
+#include "engine/stiffness.h"
 #include "engine/world.h"
+#include "experiment/container.h"
+#include "experiment/fault.h"
+#include "experiment/generate.h"
+#include "experiment/specimen.h"
+#include "experiment/stage.h"
 #include "io/csv.h"
 
 namespace scarp {
 
+namespace {
+
+BenchResult run_fault_benchmark(const BenchOptions& opt);
+
+}  // namespace
+
 BenchResult run_benchmark(const BenchOptions& opt) {
+  if (opt.kind == "fault") return run_fault_benchmark(opt);
+  if (opt.kind != "bed") throw InputError("--case must be bed or fault, not " + opt.kind);
   if (opt.steps <= 0) throw InputError("--steps must be > 0");
   if (!(opt.dt > 0)) throw InputError("--dt must be > 0");
   if (opt.threads < 1) throw InputError("--threads must be >= 1");
@@ -45,9 +62,12 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   w.add_wall(Wall{-0.5, 0.0, -0.5, 0.45});
   w.add_wall(Wall{0.5, 0.45, 0.5, 0.0});
   w.step(1);  // build lists outside the timed loop, as LAMMPS's setup is not timed
+  Profile prof;
+  w.set_profile(&prof);
   const auto t0 = std::chrono::steady_clock::now();
   w.step(opt.steps - 1);
   const auto t1 = std::chrono::steady_clock::now();
+  w.set_profile(nullptr);
   BenchResult r;
   r.particles = w.size();
   r.steps = opt.steps;
@@ -62,6 +82,7 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.candidate_pairs = w.pair_capacity();
   r.cross_pairs = w.cross_pairs();
   r.lane_balls = w.lane_sizes();
+  r.profile = prof.table("the bed case", r.seconds);
   r.threads_in_use = w.threads_in_use();
   r.thread_switches = w.thread_governor().switches();
   r.thread_probes = w.thread_governor().probes();
@@ -72,10 +93,107 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   return r;
 }
 
+namespace {
+
+BenchResult run_fault_benchmark(const BenchOptions& opt) {
+  if (!(opt.throw_m > 0)) throw InputError("--throw must be > 0");
+  if (opt.threads < 1) throw InputError("--threads must be >= 1");
+  const CsvTable t = read_csv(opt.bed_csv, {"x_m", "y_m", "r_m"});
+  if (t.rows.empty()) throw InputError(t.path + ": no disks (a header but no data rows)");
+  // the study's defaults in the shared bed's box
+  ExperimentConfig c;
+  c.threads = opt.threads;
+  c.specimen.box_left_m = -0.5;
+  c.specimen.box_right_m = 0.5;
+  c.specimen.height_m = 0.19;
+  c.fault.g_levels = {opt.g_level};
+  c.fault.throw_m = opt.throw_m;
+  c.fault.profile_every_m = opt.throw_m / 4.0;
+  c.fault.snapshot_throws_m.clear();
+  c.output.vtk = false;
+  c.output.checkpoint_every_s = 60;
+  const DepthStiffness law = depth_stiffness_from(c.contact);
+
+  World::Settings s;
+  s.g_level = opt.g_level;
+  s.dt_safety = c.contact.dt_safety;
+  s.threads = opt.threads;
+  s.skin = 0.5e-3;  // the stages' skin
+  World w(s);
+  add_container(w, container_from(c, 0.3));
+  BallMaterial mat;
+  mat.density = c.specimen.density_kg_m3;
+  mat.kn = law.kn0;
+  mat.ks = law.kn0 / law.kn_over_ks;
+  mat.mu = c.contact.friction;
+  mat.alpha = c.contact.local_damping;
+  const std::size_t cx = t.column("x_m"), cy = t.column("y_m"), cr = t.column("r_m");
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const auto& row = t.rows[k];
+    if (!(row[cr] > 0))
+      throw InputError(t.path + ":" + std::to_string(t.line_of_row[k]) + ": radius must be > 0");
+    w.add_ball(row[cx], row[cy], row[cr], mat);
+  }
+  apply_depth_stiffness(w, law);
+  w.step(1);  // (a world saved before its first step has no lists, and load_state refuses it)
+
+  // the stage reads its bed from a specimen file and writes a stage folder: a scratch folder
+  char tmpl[] = "/tmp/scarp-bench-XXXXXX";
+  if (!mkdtemp(tmpl)) throw RunError("bench: cannot create a scratch folder in /tmp");
+  const std::string dir = tmpl;
+  struct Cleanup {
+    std::string d;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  } cleanup{dir};
+  SpecimenInfo info;
+  info.stage = "bench";
+  info.g_level = opt.g_level;  // faulting starts at once: the bed meets 80 g during the run
+  info.height_m = c.specimen.height_m;
+  info.box_left_m = c.specimen.box_left_m;
+  info.box_right_m = c.specimen.box_right_m;
+  save_specimen(dir + "/bed.scarp", w, info);
+
+  Profile prof;
+  StageContext ctx;
+  ctx.dir = dir + "/fault";
+  ctx.threads = opt.threads;
+  ctx.checkpoint_every_s = c.output.checkpoint_every_s;
+  ctx.profile = &prof;
+  ctx.print_profile = false;
+  FaultOptions fo;
+  fo.g_level = opt.g_level;
+  fo.specimen = dir + "/bed.scarp";
+  const FaultResult f = run_fault(c, fo, ctx);
+
+  BenchResult r;
+  r.kind = "fault";
+  r.particles = static_cast<std::size_t>(f.disks);
+  r.steps = f.steps_fault;
+  r.threads = opt.threads;
+  r.seconds = f.seconds - prof.seconds_of("outputs (files, figures)");
+  r.particle_steps_per_s = static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.seconds;
+  r.rebuilds = prof.count_of("neighbour lists");
+  r.profile = prof.table("the fault case", f.seconds);
+  const World end = load_specimen(ctx.dir + "/specimen.scarp");
+  const Diagnostics d = end.diagnostics();
+  r.mean_contacts = d.coordination;
+  r.unbalanced_ratio = d.unbalanced_ratio;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  r.peak_rss_bytes_per_particle =
+      static_cast<double>(ru.ru_maxrss) * 1024.0 / static_cast<double>(r.particles);
+  return r;
+}
+
+}  // namespace
+
 std::string to_json(const BenchResult& r) {
   std::ostringstream o;
   o.precision(6);
-  o << "{\"particles\": " << r.particles << ", \"steps\": " << r.steps
+  o << "{\"case\": \"" << r.kind << "\", \"particles\": " << r.particles << ", \"steps\": " << r.steps
     << ", \"threads\": " << r.threads << ", \"seconds\": " << r.seconds
     << ", \"particle_steps_per_s\": " << r.particle_steps_per_s
     << ", \"mean_contacts\": " << r.mean_contacts

@@ -1,6 +1,13 @@
 // The shared benchmark (../shared/bench/README.md): a settled bed of ~30k disks in a 1 m box,
 // gravity switched to 80 g, a fixed number of steps at a fixed time step.  Only the stepping
 // loop is timed.
+//
+// The second case, `fault`, tracks the stages: the same bed in the fault container (a 60 degree
+// reverse fault under x = 0, the study's Eq. 13 stiffness and friction) faulted at 80 g by the
+// fault stage itself (run_fault: its automatic time step and speed, stiffness refreshes,
+// guards, surface captures and checkpoints) to a small throw.  Timed: the stage's wall time
+// less its closing output files.  A regression in the stages' overheads shows here and not in
+// the first case.
 #pragma once
 
 #include <cstddef>
@@ -10,7 +17,9 @@
 namespace scarp {
 
 struct BenchOptions {
+  std::string kind = "bed";  // "bed" (the shared case) or "fault" (the fault stage on it)
   std::string bed_csv;      // columns x_m,y_m,r_m
+  double throw_m = 0.002;   // fault: the throw to reach
   long steps = 20000;
   double dt = 2.0e-6;       // s
   double g_level = 80.0;
@@ -29,7 +38,9 @@ struct BenchResult {
   long rebuilds = 0;
   std::size_t candidate_pairs = 0, cross_pairs = 0;
   double unbalanced_ratio = 0;
+  std::string kind = "bed";
   std::vector<std::size_t> lane_balls;  // the balls of each thread's lane at the end
+  std::string profile;                  // fault: the stage's --profile table
   int threads_in_use = 0;               // the thread governor's choice at the end
   long thread_switches = 0, thread_probes = 0;
 };

@@ -103,6 +103,7 @@ void StageProfiler::finish() const {
   if (!ctx_.profile) return;
   const std::string table = ctx_.profile->table(stage_, wall_seconds() - t0_);
   write_file_atomic(ctx_.dir + "/profile.txt", table);
+  if (!ctx_.print_profile) return;
   std::fputs(table.c_str(), stdout);  // (stdout: the progress line is on stderr)
   std::fflush(stdout);
 }

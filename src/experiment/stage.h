@@ -29,6 +29,7 @@ struct StageContext {
   Progress* progress = nullptr;    // may be null (quiet)
   RunLog* log = nullptr;           // may be null
   Profile* profile = nullptr;      // --profile: where the stage's time goes (null: off)
+  bool print_profile = true;       // the table to stdout at the stage's end (and profile.txt)
   // Test hook: called after each checkpoint is written with the world's step count.
   std::function<void(long)> after_checkpoint;
 
