@@ -11,6 +11,7 @@
 #include "engine/errors.h"
 #include "experiment/analyze.h"
 #include "experiment/fault.h"
+#include "experiment/layout.h"
 #include "experiment/study.h"
 #include "output/json.h"
 
@@ -101,14 +102,14 @@ void register_analyze(CLI::App& app) {
     if (!out->empty()) cfg.output.dir = *out;
     if (*no_figures) cfg.output.figures = false;
     StageContext ctx;
-    ctx.dir = cfg.output.dir + "/analyze";
+    ctx.dir = layout::stage_dir(cfg.output.dir, layout::kAnalyze);
     const StudyAnalysis s = analyze_study(cfg, ctx);
     if (s.runs.empty())
       throw InputError(cfg.output.dir + ": no finished fault run (fault-<N>g) to analyse");
     for (const RunAnalysis& a : s.runs) print_run(a);
     StudyResult r;
     r.analysis = s;
-    const std::string gdir = cfg.output.dir + "/generate";
+    const std::string gdir = layout::stage_dir(cfg.output.dir, layout::kGenerate);
     if (generate_finished(gdir)) r.generate = read_generate_result(cfg, gdir);
     for (const RunAnalysis& a : s.runs) r.faults.push_back(read_fault_result(a.dir));
     std::printf("summary: %s/analyze/summary.json\nreport: %s\n", cfg.output.dir.c_str(),

@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/session.h"
 #include "experiment/fault.h"
+#include "experiment/layout.h"
 
 namespace scarp::cli {
 
@@ -35,7 +36,7 @@ void register_fault(CLI::App& app) {
     FaultOptions fo;
     fo.g_level = *g > 0 ? *g : s.config.fault.g_levels.back();
     fo.specimen = *specimen;
-    const std::string sub = fault_dir_name(fo.g_level) + (suffix->empty() ? "" : "-" + *suffix);
+    const std::string sub = layout::fault_dir_name(fo.g_level, *suffix);
     const FaultResult r = run_fault(s.config, fo, s.context(sub));
     std::printf("%s: throw %.3f mm at %s g, speed %.4g m/s (inertial number %.3g, %s), %ld "
                 "steps, %.0f s%s\n",

@@ -18,6 +18,7 @@
 #include "engine/world.h"
 #include "experiment/container.h"
 #include "experiment/fault.h"
+#include "experiment/layout.h"
 #include "experiment/outputs.h"
 #include "experiment/specimen.h"
 #include "io/csv.h"
@@ -62,7 +63,7 @@ std::vector<MeasuredProfile> read_measured_profiles(const std::string& path) {
 }
 
 ProfileSet read_profiles(const std::string& dir) {
-  const CsvTable t = read_csv(dir + "/profiles.csv", {"x_mm"});
+  const CsvTable t = read_csv(dir + "/" + layout::kProfiles, {"x_mm"});
   ProfileSet p;
   p.x_m = t.values("x_mm");
   for (double& x : p.x_m) x *= 1e-3;
@@ -77,7 +78,7 @@ ProfileSet read_profiles(const std::string& dir) {
       if (v.size() > 2 && v.substr(v.size() - 2) == "mm") v.resize(v.size() - 2);
       target = std::stod(v) * 1e-3;
     } catch (const std::exception&) {
-      throw InputError(dir + "/profiles.csv:1: column '" + name + "' does not name a throw");
+      throw InputError(dir + "/" + layout::kProfiles + ":1: column '" + name + "' does not name a throw");
     }
     p.labels.push_back(lab);
     p.target_m.push_back(target);
@@ -86,8 +87,8 @@ ProfileSet read_profiles(const std::string& dir) {
     p.dy_m.push_back(std::move(dy));
   }
   p.throw_m = p.target_m;
-  if (fs::exists(dir + "/reaction.csv")) {
-    const CsvTable r = read_csv(dir + "/reaction.csv", {"throw_mm"});
+  if (fs::exists(dir + "/" + layout::kReaction)) {
+    const CsvTable r = read_csv(dir + "/" + layout::kReaction, {"throw_mm"});
     const std::vector<double> h = r.values("throw_mm");
     if (h.size() == p.target_m.size())
       for (std::size_t k = 0; k < h.size(); ++k) p.throw_m[k] = h[k] * 1e-3;
@@ -545,15 +546,17 @@ Json zone_json(const RunAnalysis& a) {
 
 RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir, bool figures,
                               const StageContext* ctx) {
-  if (!fs::exists(dir + "/initial.scarp") || !fs::exists(dir + "/specimen.scarp") ||
-      !fs::exists(dir + "/profiles.csv"))
+  const std::string initial = dir + "/" + layout::kInitialSpecimen;
+  const std::string final_bed = dir + "/" + layout::kFinalSpecimen;
+  if (!fs::exists(initial) || !fs::exists(final_bed) ||
+      !fs::exists(dir + "/" + layout::kProfiles))
     throw InputError(dir + ": not a finished fault run (needs initial.scarp, specimen.scarp and "
                            "profiles.csv; run scarp fault first)");
   RunAnalysis a;
   a.dir = dir;
   SpecimenInfo i0, i1;
-  const World w0 = load_specimen(dir + "/initial.scarp", &i0);
-  const World w1 = load_specimen(dir + "/specimen.scarp", &i1);
+  const World w0 = load_specimen(initial, &i0);
+  const World w1 = load_specimen(final_bed, &i1);
   a.g_level = i1.g_level;
   a.height_m = c.specimen.height_m;
   a.dip_deg = c.fault.dip_deg;
@@ -666,7 +669,7 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   }
 
   // ----- figures -----
-  const std::string out = dir + "/analysis";
+  const std::string out = dir + "/" + layout::kRunAnalysis;
   fs::create_directories(out);
   if (figures) {
     const std::string g = g_label(N);
@@ -784,21 +787,9 @@ namespace {
 
 // The fault-<N>g folders under root, ascending N.
 std::vector<std::pair<double, std::string>> find_runs(const ExperimentConfig& c) {
-  std::map<double, std::string> runs;
-  for (double g : c.fault.g_levels) {
-    const std::string d = c.output.dir + "/" + fault_dir_name(g);
-    if (fault_finished(d)) runs[g] = d;
-  }
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(c.output.dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (!e.is_directory() || n.rfind("fault-", 0) != 0 || n.size() < 8 || n.back() != 'g') continue;
-    try {
-      const double g = std::stod(n.substr(6, n.size() - 7));
-      if (fault_dir_name(g) == n && fault_finished(e.path().string())) runs.emplace(g, e.path().string());
-    } catch (const std::exception&) {
-    }
-  }
+  std::map<double, std::string> runs;  // untagged runs only (a tagged one is a comparison)
+  for (const layout::FaultRunDir& d : layout::fault_run_dirs(c.output.dir))
+    if (d.tag.empty() && fault_finished(d.path)) runs.emplace(d.g_level, d.path);
   return {runs.begin(), runs.end()};
 }
 
@@ -807,7 +798,7 @@ std::vector<std::pair<double, std::string>> find_runs(const ExperimentConfig& c)
 StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) {
   StudyAnalysis s;
   for (const auto& [g, d] : find_runs(c)) s.runs.push_back(analyze_fault_run(c, d, c.output.figures, &ctx));
-  const std::string out = c.output.dir + "/analyze";
+  const std::string out = layout::stage_dir(c.output.dir, layout::kAnalyze);
   fs::create_directories(out);
   std::vector<MeasuredProfile> meas;
   if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv))
@@ -927,7 +918,7 @@ StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) 
     Json e = Json::object();
     e.set("g_level", a.g_level);
     e.set("run", fs::path(a.dir).filename().string());
-    e.set("summary", fs::path(a.dir).filename().string() + "/analysis/summary.json");
+    e.set("summary", fs::path(a.dir).filename().string() + "/" + layout::kRunAnalysis + "/summary.json");
     set_length(e, "mean_band_width", a.zone.mean_band_width_m, a.g_level);
     set_length(e, "mean_width", a.zone.mean_width_m, a.g_level);
     set_length(e, "zone_start_x", a.final_metrics.zone_start_x_m, a.g_level);

@@ -15,6 +15,7 @@
 #include "experiment/container.h"
 #include "experiment/fault.h"
 #include "experiment/generate.h"
+#include "experiment/layout.h"
 #include "experiment/specimen.h"
 #include "experiment/stage.h"
 #include "io/csv.h"
@@ -177,7 +178,7 @@ BenchResult run_fault_benchmark(const BenchOptions& opt) {
   r.particle_steps_per_s = static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.seconds;
   r.rebuilds = prof.count_of("neighbour lists");
   r.profile = prof.table("the fault case", f.seconds);
-  const World end = load_specimen(ctx.dir + "/specimen.scarp");
+  const World end = load_specimen(ctx.dir + "/" + layout::kFinalSpecimen);
   const Diagnostics d = end.diagnostics();
   r.mean_contacts = d.coordination;
   r.unbalanced_ratio = d.unbalanced_ratio;

@@ -16,6 +16,7 @@
 #include "experiment/bed_measure.h"
 #include "experiment/consolidate.h"
 #include "experiment/generate.h"
+#include "experiment/layout.h"
 #include "experiment/specimen.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -281,7 +282,7 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
   if (G.empty()) throw InputError("consolidation.g_levels is empty");
   const double g0 = G.front();
   const std::string spath =
-      o.specimen_path.empty() ? c.output.dir + "/generate/specimen.scarp" : o.specimen_path;
+      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
 
   CalibrateResult r;
   r.column_width_m = cal.column_width_m;

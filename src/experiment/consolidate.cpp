@@ -16,6 +16,7 @@
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/generate.h"
+#include "experiment/layout.h"
 #include "experiment/outputs.h"
 #include "experiment/specimen.h"
 #include "io/atomic_file.h"
@@ -25,12 +26,6 @@
 #include "output/plot.h"
 
 namespace scarp {
-
-std::string g_label(double g_level) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", g_level);  // as the fault stage names its folders
-  return buf;
-}
 
 double force_across_line(const World& w, double x_m) {
   double f = 0;
@@ -580,7 +575,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   const ConsolidationConfig& cc = c.consolidation;
   if (cc.g_levels.empty()) throw InputError("consolidation.g_levels is empty");
   const std::string spath =
-      o.specimen_path.empty() ? c.output.dir + "/generate/specimen.scarp" : o.specimen_path;
+      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
   SpecimenInfo info;
   World bed = load_specimen(spath, &info);
 
@@ -765,11 +760,11 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
       si.fingerprint = fingerprint(c);
       si.g_level = g;
       si.surface_m = bm.surface_m;
-      save_specimen(ctx.dir + "/specimen_" + lab + "g.scarp", w, si);
+      save_specimen(ctx.dir + "/" + layout::consolidated_specimen_name(g), w, si);
     }
     const bool last = k + 1 == cc.g_levels.size();
     if (o.particles && c.output.vtk && (last || particle_levels.count(g)))
-      write_particles(ctx.dir + "/particles_" + lab + "g", w);
+      write_particles(ctx.dir + "/" + layout::consolidated_particles_stem(g), w);
     {
       std::ostringstream m;
       m.precision(4);
@@ -795,7 +790,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   r.profiles = p.profiles;
   for (const LevelResult& L : r.levels) {
     r.steps += L.steps;
-    if (o.save_specimens) r.specimens.push_back("specimen_" + g_label(L.g_level) + "g.scarp");
+    if (o.save_specimens) r.specimens.push_back(layout::consolidated_specimen_name(L.g_level));
   }
   r.final_state_hash = w.state_hash();
   {

@@ -63,6 +63,7 @@
 #include "analysis/stress.h"
 #include "config/experiment.h"
 #include "engine/stiffness.h"
+#include "experiment/layout.h"
 #include "experiment/stage.h"
 
 namespace scarp {
@@ -140,8 +141,6 @@ struct ConsolidateResult {
 ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
                                   const ConsolidateOptions& o = {});
 
-// "1", "40", "12.5": a g-level in file names (%.6g, as the fault stage reads them).
-std::string g_label(double g_level);
 
 // Wall groups of the column's walls (the fault block is group 0, container.h).
 inline constexpr int kColumnLeftGroup = 1;

@@ -21,6 +21,7 @@
 #include "experiment/bed_measure.h"
 #include "experiment/container.h"
 #include "experiment/generate.h"
+#include "experiment/layout.h"
 #include "experiment/outputs.h"
 #include "experiment/specimen.h"
 #include "io/atomic_file.h"
@@ -33,18 +34,6 @@
 namespace scarp {
 
 namespace fs = std::filesystem;
-
-std::string fault_dir_name(double g) { return "fault-" + g_label(g) + "g"; }
-
-std::string throw_label(double throw_m) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", throw_m * 1e3);
-  std::string s = buf;
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  if (s == "-0") s = "0";
-  return s + "mm";
-}
 
 std::vector<CapturePlan> capture_plan(const FaultConfig& f) {
   std::vector<CapturePlan> p;
@@ -130,9 +119,9 @@ analysis::ScanOptions scan_options(const World& w) {
 }
 
 std::string find_fault_bed(const std::string& root, double g) {
-  const std::string cons = root + "/consolidate/specimen_" + g_label(g) + "g.scarp";
+  const std::string cons = layout::consolidated_specimen(root, g);
   if (fs::exists(cons)) return cons;
-  const std::string gen = root + "/generate/specimen.scarp";
+  const std::string gen = layout::generated_specimen(root);
   if (fs::exists(gen)) return gen;
   throw InputError("fault: no bed in " + root + " (neither " + cons + " nor " + gen +
                    "); run scarp generate (and scarp consolidate) first, or pass --specimen");
@@ -365,7 +354,7 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
   Json& f = j["files"];
   f.set("profiles", "profiles.csv");
   f.set("reaction", "reaction.csv");
-  f.set("initial", "initial.scarp");
+  f.set("initial", layout::kInitialSpecimen);
   f.set("specimen", "specimen.scarp");
   f.set("particles", "particles.pvd");
   write_json(r.dir + "/summary.json", j);
@@ -391,8 +380,8 @@ SpecimenInfo fault_specimen_info(const ExperimentConfig& c, const std::string& s
 }  // namespace
 
 bool fault_finished(const std::string& dir, const std::string& fp) {
-  if (!(fs::exists(dir + "/fault.done") && fs::exists(dir + "/specimen.scarp") &&
-        fs::exists(dir + "/profiles.csv")))
+  if (!(fs::exists(dir + "/" + layout::kFaultDone) && fs::exists(dir + "/" + layout::kFinalSpecimen) &&
+        fs::exists(dir + "/" + layout::kProfiles)))
     return false;
   if (fp.empty()) return true;
   try {
@@ -404,7 +393,7 @@ bool fault_finished(const std::string& dir, const std::string& fp) {
 }
 
 FaultResult read_fault_result(const std::string& dir) {
-  const std::string path = dir + "/fault.done";
+  const std::string path = dir + "/" + layout::kFaultDone;
   if (!fs::exists(path)) throw InputError(dir + ": no finished fault run (no fault.done)");
   std::istringstream in(read_file(path));
   std::map<std::string, std::string> kv;
@@ -468,8 +457,9 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     ctx.event(stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
     return r;
   }
-  if (fs::exists(ctx.dir + "/fault.done")) {  // another experiment's run, or a forced rerun
-    fs::remove(ctx.dir + "/fault.done");
+  const std::string done_path = ctx.dir + "/" + layout::kFaultDone;
+  if (fs::exists(done_path)) {  // another experiment's run, or a forced rerun
+    fs::remove(done_path);
     ctx.event(stage, "the finished run in " + ctx.dir + " is not this experiment's: rerunning");
   }
   const DepthStiffness law = depth_stiffness_from(c.contact);
@@ -583,10 +573,10 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
       w.set_g_level(N);
       apply_depth_stiffness(w, law);
     }
-    save_specimen(ctx.dir + "/initial.scarp", w,
+    save_specimen(ctx.dir + "/" + layout::kInitialSpecimen, w,
                   fault_specimen_info(c, stage + "-initial", fp, N, w));
-    write_markers(ctx.dir + "/markers_0mm.csv", w, w);
-    if (c.output.vtk) write_particles(ctx.dir + "/particles_0mm", w);
+    write_markers(ctx.dir + "/" + layout::markers_name(0.0), w, w);
+    if (c.output.vtk) write_particles(ctx.dir + "/" + layout::particles_stem(0.0), w);
     p.speed = choose_fault_speed(c, w, N);
     p.start_step = w.step_count();
     p.start_time = w.time();
@@ -607,7 +597,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   r.steps_settle = p.steps_settle;
   r.start_step = p.start_step;
 
-  const World w0 = load_specimen(ctx.dir + "/initial.scarp");
+  const World w0 = load_specimen(ctx.dir + "/" + layout::kInitialSpecimen);
   const analysis::ScanOptions scan_opt = scan_options(w0);
   const analysis::SurfaceScan s0 =
       analysis::scan_surface(w0.x(), w0.y(), w0.radius(), scan_x, scan_opt);
@@ -631,9 +621,8 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     const analysis::SurfaceScan s =
         analysis::scan_surface(w.x(), w.y(), w.radius(), scan_x, scan_opt);
     cap.dy_m = analysis::surface_change(s, s0);
-    const std::string lab = throw_label(cap.target_m);
-    write_markers(ctx.dir + "/markers_" + lab + ".csv", w0, w);
-    if (cap.snapshot && c.output.vtk) write_particles(ctx.dir + "/particles_" + lab, w);
+    write_markers(ctx.dir + "/" + layout::markers_name(cap.target_m), w0, w);
+    if (cap.snapshot && c.output.vtk) write_particles(ctx.dir + "/" + layout::particles_stem(cap.target_m), w);
     p.captures.push_back(std::move(cap));
   };
 
@@ -693,7 +682,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
       for (std::size_t k = 0; k < r.captures.size(); ++k)
         data[k + 1].push_back(r.captures[k].dy_m[i] * 1e3);
     }
-    write_csv(ctx.dir + "/profiles.csv", cols, data);
+    write_csv(ctx.dir + "/" + layout::kProfiles, cols, data);
   }
   {
     std::vector<double> t, fx, fy;
@@ -702,22 +691,23 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
       fx.push_back(k.fx_N_per_m);
       fy.push_back(k.fy_N_per_m);
     }
-    write_csv(ctx.dir + "/reaction.csv", {"throw_mm", "fx_N_per_m", "fy_N_per_m"}, {t, fx, fy});
+    write_csv(ctx.dir + "/" + layout::kReaction, {"throw_mm", "fx_N_per_m", "fy_N_per_m"}, {t, fx, fy});
   }
   if (c.output.vtk) {
-    std::vector<PvdEntry> e = {{0.0, "particles_0mm.vtp", 0}, {0.0, "particles_0mm_walls.vtp", 1}};
+    const std::string p0 = layout::particles_stem(0.0);
+    std::vector<PvdEntry> e = {{0.0, p0 + ".vtp", 0}, {0.0, p0 + "_walls.vtp", 1}};
     for (const FaultCapture& k : r.captures)
       if (k.snapshot) {
-        const std::string lab = throw_label(k.target_m);
-        e.push_back({k.throw_m * 1e3, "particles_" + lab + ".vtp", 0});
-        e.push_back({k.throw_m * 1e3, "particles_" + lab + "_walls.vtp", 1});
+        const std::string stem = layout::particles_stem(k.target_m);
+        e.push_back({k.throw_m * 1e3, stem + ".vtp", 0});
+        e.push_back({k.throw_m * 1e3, stem + "_walls.vtp", 1});
       }
     write_pvd(ctx.dir + "/particles.pvd", e);
   }
-  save_specimen(ctx.dir + "/specimen.scarp", w, fault_specimen_info(c, stage, fp, N, w));
+  save_specimen(ctx.dir + "/" + layout::kFinalSpecimen, w, fault_specimen_info(c, stage, fp, N, w));
   r.seconds = wall_seconds() - t0;
   write_fault_summary(c, r);
-  write_done(ctx.dir + "/fault.done", r);
+  write_done(done_path, r);
   ckpt.remove();
   if (ctx.profile) ctx.profile->add("outputs (files, figures)", wall_seconds() - t_outputs);
   prof.finish();

@@ -41,6 +41,7 @@
 #include "analysis/surface.h"
 #include "config/experiment.h"
 #include "experiment/consolidate.h"
+#include "experiment/layout.h"
 #include "experiment/stage.h"
 
 namespace scarp {
@@ -107,12 +108,6 @@ struct FaultResult {
   std::vector<FaultCapture> captures;
 };
 
-// "80", "12.5" (no trailing zeros), for folder and file names.
-std::string g_level_label(double g_level);
-// "fault-80g"
-std::string fault_dir_name(double g_level);
-// The throw in mm in the shortest form up to 0.001 mm, with the unit: "2.5mm", "10mm".
-std::string throw_label(double throw_m);
 
 // The capture plan: every fault.profile_every_m up to fault.throw_m, the snapshot throws and
 // the final throw, ascending, duplicates (within 1 nm) merged.

@@ -13,6 +13,7 @@
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/container.h"
+#include "experiment/layout.h"
 #include "experiment/outputs.h"
 #include "experiment/specimen.h"
 #include "io/progress.h"
@@ -239,7 +240,7 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   r.height_m = bm.surface_m;
   r.coordination = bm.coordination;
   r.steps = steps;
-  r.specimen_path = ctx.dir + "/specimen.scarp";
+  r.specimen_path = ctx.dir + "/" + layout::kSpecimen;
   SpecimenInfo info;
   info.stage = "generate";
   info.fingerprint = fingerprint(c);

@@ -12,6 +12,7 @@
 #include "experiment/bed_measure.h"
 #include "experiment/calibrate.h"
 #include "experiment/consolidate.h"
+#include "experiment/layout.h"
 #include "experiment/specimen.h"
 #include "io/atomic_file.h"
 #include "io/progress.h"
@@ -47,7 +48,7 @@ StageContext sub_context(const StageContext& base, const std::string& sub) {
 }  // namespace
 
 bool generate_finished(const std::string& dir) {
-  return fs::exists(dir + "/specimen.scarp") && fs::exists(dir + "/summary.json");
+  return fs::exists(dir + "/" + layout::kSpecimen) && fs::exists(dir + "/summary.json");
 }
 
 bool consolidate_finished(const std::string& dir) {
@@ -57,7 +58,7 @@ bool consolidate_finished(const std::string& dir) {
 
 GenerateResult read_generate_result(const ExperimentConfig& c, const std::string& dir) {
   GenerateResult r;
-  r.specimen_path = dir + "/specimen.scarp";
+  r.specimen_path = dir + "/" + layout::kSpecimen;
   const World w = load_specimen(r.specimen_path);
   const BedMeasure bm = measure_bed(
       w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
@@ -84,39 +85,39 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   };
 
   // 1. the bed
-  const std::string gdir = base.dir + "/generate";
+  const std::string gdir = layout::stage_dir(base.dir, layout::kGenerate);
   const std::string gfp = stage_fingerprint(c, Stage::Generate);
   if (generate_finished(gdir) && same_experiment(gdir, gfp)) {
-    announce("generate (finished before: reusing " + gdir + "/specimen.scarp)");
+    announce("generate (finished before: reusing " + layout::generated_specimen(base.dir) + ")");
     r.generate = read_generate_result(c, gdir);
     r.generate_reused = true;
   } else {
     announce("generate");
-    r.generate = run_generate(c, sub_context(base, "generate"));
+    r.generate = run_generate(c, sub_context(base, layout::kGenerate));
     mark_done(gdir, gfp);
   }
 
   // 2. self-weight consolidation through consolidation.g_levels (a bed saved at each level)
-  const std::string cdir = base.dir + "/consolidate";
+  const std::string cdir = layout::stage_dir(base.dir, layout::kConsolidate);
   const std::string cfp = stage_fingerprint(c, Stage::Consolidate);
   if (consolidate_finished(cdir) && same_experiment(cdir, cfp)) {
     announce("consolidate (finished before)");
     r.consolidate_reused = true;
   } else {
     announce("consolidate");
-    r.consolidate = run_consolidate(c, sub_context(base, "consolidate"));
+    r.consolidate = run_consolidate(c, sub_context(base, layout::kConsolidate));
     r.consolidate_ran = true;
     mark_done(cdir, cfp);
   }
 
   // 3. the stiffness calibration, when asked for
   if (c.calibration.enabled) {
-    const std::string kdir = base.dir + "/calibrate";
+    const std::string kdir = layout::stage_dir(base.dir, layout::kCalibrate);
     if (fs::exists(kdir + "/summary.json") && same_experiment(kdir, fp)) {
       announce("calibrate (finished before)");
     } else {
       announce("calibrate");
-      r.calibrate = run_calibrate(c, sub_context(base, "calibrate"));
+      r.calibrate = run_calibrate(c, sub_context(base, layout::kCalibrate));
       r.calibrate_ran = true;
       mark_done(kdir, fp);
     }

@@ -25,6 +25,7 @@
 #include "experiment/analyze.h"
 #include "experiment/consolidate.h"
 #include "experiment/fault.h"
+#include "experiment/layout.h"
 #include "experiment/study.h"
 #include "io/atomic_file.h"
 #include "io/json_reader.h"
@@ -103,8 +104,8 @@ std::vector<std::string> member_command(const SweepPlan& p, std::size_t m, const
     throw RunError("the bed " + bed.dir + " is not finished (see " + bed.dir + "/bed.log)");
   const ExperimentConfig& c = p.sweep.members[m].config;
   const std::string toml = prepare_run_folder(c, "member.toml");
-  copy_stage(bed.dir + "/generate", c.output.dir + "/generate");
-  copy_stage(bed.dir + "/consolidate", c.output.dir + "/consolidate");
+  for (const char* stage : {layout::kGenerate, layout::kConsolidate})
+    copy_stage(layout::stage_dir(bed.dir, stage), layout::stage_dir(c.output.dir, stage));
   std::error_code ec;
   fs::remove(c.output.dir + "/sweep.failed", ec);
   std::vector<std::string> cmd = {self_exe(o), "run", toml, "--out", c.output.dir};
@@ -118,9 +119,9 @@ std::vector<std::vector<std::string>> bed_commands(const SweepPlan& p, std::size
   const SweepBed& bed = p.beds[b];
   const std::string toml = prepare_run_folder(bed.config, "bed.toml");
   std::vector<std::vector<std::string>> cmds;
-  for (const char* stage : {"generate", "consolidate"}) {
-    const std::string d = bed.dir + "/" + stage;
-    const bool done = std::string(stage) == "generate" ? generate_finished(d) : consolidate_finished(d);
+  for (const char* stage : {layout::kGenerate, layout::kConsolidate}) {
+    const std::string d = layout::stage_dir(bed.dir, stage);
+    const bool done = std::string_view(stage) == layout::kGenerate ? generate_finished(d) : consolidate_finished(d);
     if (done) continue;
     std::vector<std::string> cmd = {self_exe(o), stage, toml, "--out", bed.dir};
     for (const std::string& a : common_args(p, o)) cmd.push_back(a);
@@ -250,8 +251,8 @@ bool sweep_member_failed(const SweepPlan& p, std::size_t m) {
   return fs::exists(member_dir(p, m) + "/sweep.failed");
 }
 bool sweep_bed_done(const SweepPlan& p, std::size_t b) {
-  return generate_finished(p.beds[b].dir + "/generate") &&
-         consolidate_finished(p.beds[b].dir + "/consolidate");
+  return generate_finished(layout::stage_dir(p.beds[b].dir, layout::kGenerate)) &&
+         consolidate_finished(layout::stage_dir(p.beds[b].dir, layout::kConsolidate));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -678,7 +679,7 @@ std::vector<Metric> metrics_of(const SweepPlan& p) {
       out.push_back({metric_name(d, 0), &d, 0, "consolidate/summary.json"});
       continue;
     }
-    for (double g : gs) out.push_back({metric_name(d, g), &d, g, fault_dir_name(g) + "/analysis/summary.json"});
+    for (double g : gs) out.push_back({metric_name(d, g), &d, g, fault_dir_name(g) + "/" + layout::kRunAnalysis + "/summary.json"});
   }
   return out;
 }
@@ -805,7 +806,7 @@ bool profiles_figure(const SweepPlan& p, const GroupStats& gs, std::size_t group
       .ylabel("dy (mm)");
   for (std::size_t m : gs.done) {
     const std::string run = member_dir(p, m) + "/" + fault_dir_name(g);
-    if (!fs::exists(run + "/profiles.csv")) continue;
+    if (!fs::exists(run + "/" + layout::kProfiles)) continue;
     const ProfileSet ps = read_profiles(run);
     if (ps.dy_m.empty() || ps.x_m.empty()) continue;
     std::vector<double> x, y;
