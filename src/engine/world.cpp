@@ -285,6 +285,9 @@ void World::rebuild_lists() {
   };
 
   // the cell grid: balls binned by a counting sort, stable in ball index
+  // The cells are a hair wider than the largest cut-off (2 r_max + skin), so a pair within its
+  // cut-off is never two cells apart whatever the rounding of the binning; the lists do not
+  // depend on the grid (each row is every candidate, sorted by index), only their cost does.
   double xmin = 0, ymin = 0, h = 1;
   std::size_t gx = 1, gy = 1;
   if (n > 0) {
@@ -302,23 +305,25 @@ void World::rebuild_lists() {
     // not exhaust memory first).
     const double maxcells = 4.0 * static_cast<double>(n) + 1024.0;
     while (((xmax - xmin) / h + 1.0) * ((ymax - ymin) / h + 1.0) > maxcells) h *= 2.0;
+    h *= 1.0 + 1e-9;
     gx = static_cast<std::size_t>((xmax - xmin) / h) + 1;
     gy = static_cast<std::size_t>((ymax - ymin) / h) + 1;
   }
+  // (multiplications, not divisions: the binning is a third of a rebuild's serial time, and
+  // rebuilds are every ~16 steps while a deposit falls)
+  const double inv_h = 1.0 / h;
   S.cell.resize(n);
-  S.cstart.assign(gx * gy + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto cx = std::min(gx - 1, static_cast<std::size_t>((x_[i] - xmin) / h));
-    const auto cy = std::min(gy - 1, static_cast<std::size_t>((y_[i] - ymin) / h));
+    const auto cx = std::min(gx - 1, static_cast<std::size_t>((x_[i] - xmin) * inv_h));
+    const auto cy = std::min(gy - 1, static_cast<std::size_t>((y_[i] - ymin) * inv_h));
     S.cell[i] = static_cast<std::uint32_t>(cy * gx + cx);
-    ++S.cstart[S.cell[i] + 1];
   }
+  S.cstart.assign(gx * gy + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++S.cstart[S.cell[i] + 1];
   for (std::size_t c = 0; c < gx * gy; ++c) S.cstart[c + 1] += S.cstart[c];
   S.items.resize(n);
-  {
-    std::vector<std::size_t> fill(S.cstart.begin(), S.cstart.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) S.items[fill[S.cell[i]]++] = static_cast<int>(i);
-  }
+  S.fill.assign(S.cstart.begin(), S.cstart.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) S.items[S.fill[S.cell[i]]++] = static_cast<int>(i);
   S.nint.resize(n), S.ncross.resize(n), S.nwall.resize(n);
   const int nt = nthreads();
   S.rows.resize(static_cast<std::size_t>(nt));
@@ -630,7 +635,10 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   for (const std::uint32_t k : ln.in) touching(pi_[k], pj_[k]);
   for (std::size_t k = prow_[ln.b0]; k < prow_[ln.b1]; ++k) touching(pi_[k], pj_[k]);
   for (const std::uint32_t k : ln.cross) touching(ci_[k], cj_[k]);
-  double dtmin = std::numeric_limits<double>::infinity();
+  // the smallest m / k (a square root is monotonic and correctly rounded, so the square root
+  // of the minimum is the minimum of law::critical_step's square roots, bit for bit)
+  double q_min = std::numeric_limits<double>::infinity();
+  auto ratio = [](double m, double k) { return k > 0.0 ? m / k : std::numeric_limits<double>::infinity(); };
   for (std::size_t i = ln.b0; i < ln.b1; ++i) {
     if (inv_m_[i] == 0.0) continue;
     if (const std::size_t nw = wrow_[i + 1] - wrow_[i]; nw > 0) {
@@ -646,11 +654,9 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
       KT[i] = kn_[i];
       KR[i] = ks_[i];
     }
-    const double d1 = law::critical_step(m_[i], KT[i]);
-    const double d2 = law::critical_step(1.0 / inv_i_[i], KR[i] * r_[i] * r_[i]);
-    dtmin = std::min(dtmin, std::min(d1, d2));
+    q_min = std::min(q_min, std::min(ratio(m_[i], KT[i]), ratio(1.0 / inv_i_[i], KR[i] * r_[i] * r_[i])));
   }
-  return dtmin;
+  return std::sqrt(q_min);  // = min over balls of law::critical_step
 }
 
 // The time step from the lanes' minima (min is exact: any lane count gives the same step).

@@ -291,6 +291,7 @@ class World {
     std::vector<std::uint32_t> cell;             // the cell grid (counting sort); a row of
     std::vector<std::size_t> cstart;             // three neighbouring cells is one run of items
     std::vector<int> items;
+    std::vector<std::size_t> fill;               // the counting sort's cursors
     std::vector<std::uint32_t> nint, ncross, nwall;  // per row
     std::vector<std::vector<int>> rows, walls;   // per thread: its rows' candidates, in order
   };
