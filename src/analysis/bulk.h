@@ -61,6 +61,14 @@ inline double inertial_number(double shear_rate_1_s, double diameter_m, double r
                               double pressure_Pa) {
   return shear_rate_1_s * diameter_m * std::sqrt(rho_kg_m3 / pressure_Pa);
 }
+// The dimensionless contact stiffness kappa = Kn / (p t): Kn the contact's normal stiffness
+// (N/m), p the mean stress (Pa), t the disks' thickness (1 m for scarp's unit disks).  The
+// contact force is about p d t, so 1/kappa is the typical overlap over the diameter; a linear,
+// cohesionless DEM at equal kappa (and inertial number, and initial state) is the same
+// material whatever the g-level.
+inline double dimensionless_stiffness(double kn_N_m, double pressure_Pa, double thickness_m = 1.0) {
+  return kn_N_m / (pressure_Pa * thickness_m);
+}
 // The shear rate of a band of width w sheared at a relative speed v: v / w, 1/s.
 inline double band_shear_rate_1_s(double speed_m_s, double band_width_m) {
   return speed_m_s / band_width_m;

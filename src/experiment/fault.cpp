@@ -13,6 +13,7 @@
 #include "analysis/calibration.h"
 #include "analysis/surface.h"
 #include "config/experiment_toml.h"
+#include "engine/contact_law.h"
 #include "engine/errors.h"
 #include "engine/profile.h"
 #include "engine/guards.h"
@@ -324,6 +325,11 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
   sp.set("shear_rate_1_s", r.speed.shear_rate_1_s);
   sp.set("mean_diameter_mm", r.speed.mean_diameter_m * 1e3);
   sp.set("band_width_mm", r.speed.band_width_m * 1e3);
+  {  // kappa at mid-depth: the Eq. 13 stiffness of two disks there, in series, over p
+    const double kn_ball = depth_kn(depth_stiffness_from(c.contact), 0.5 * c.specimen.height_m, r.g_level);
+    j.set("kappa_mid_depth",
+          analysis::dimensionless_stiffness(law::series(kn_ball, kn_ball), r.speed.mean_stress_Pa));
+  }
   j.set("disks", r.disks);
   j.set("steps_settle", r.steps_settle);
   j.set("steps_fault", r.steps_fault);

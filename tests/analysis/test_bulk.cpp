@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "analysis/bulk.h"
 
 using namespace scarp;
@@ -101,4 +103,19 @@ TEST(Bulk, InertialNumber) {
   const double gd = band_shear_rate_1_s(1e-3, 0.03);
   EXPECT_NEAR(gd, 1.0 / 30.0, 1e-15);
   EXPECT_NEAR(inertial_number(gd, 2.98e-3, 1850, 1e4), gd * 2.98e-3 * std::sqrt(0.185), 1e-15);
+}
+
+// kappa = Kn / (p t), with the bed's Eq. 13 numbers of issue 15: Kn0 = 5e6 N/m, m = 0.4,
+// D_ref = 10 mm, mid-depth of a 200 mm bed, p about 0.99 kPa per g: about 6 300 at 1 g and 460
+// at 80 g, falling as N^-0.6.
+TEST(Bulk, DimensionlessStiffness) {
+  EXPECT_DOUBLE_EQ(dimensionless_stiffness(1e7, 1e4), 1000.0);
+  EXPECT_DOUBLE_EQ(dimensionless_stiffness(1e7, 1e4, 0.5), 2000.0);
+  auto kappa = [](double N) {
+    const double kn_ball = 5e6 * std::pow(N * 0.1 / 0.01, 0.4);
+    return dimensionless_stiffness(0.5 * kn_ball, 990.0 * N);
+  };
+  EXPECT_NEAR(kappa(1), 6343, 5);
+  EXPECT_NEAR(kappa(80), 457, 2);
+  EXPECT_NEAR(kappa(80) / kappa(1), std::pow(80.0, -0.6), 1e-12);
 }

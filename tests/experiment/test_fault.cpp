@@ -201,7 +201,8 @@ TEST(FaultStage, BlockMovesTheCommandedDistanceAndCapturesAtTheThrows) {
   EXPECT_GT(mk.rows.size(), 20u);
   const std::string js = read_file(dir + "/summary.json");
   for (const char* k : {"\"stage\": \"fault\"", "\"final_throw_mm\"", "\"inertial_number\"",
-                        "\"speed_m_s\"", "\"captures\"", "\"state_hash\"", "\"prototype\""})
+                        "\"speed_m_s\"", "\"captures\"", "\"state_hash\"", "\"prototype\"",
+                        "\"kappa_mid_depth\""})
     EXPECT_NE(js.find(k), std::string::npos) << k;
 
   // a rerun finds the run finished and does nothing
