@@ -38,8 +38,81 @@ std::vector<LayerHinges> layer_hinges_from_disks(Values x0_m, Values y0_m, Value
   return out;
 }
 
+namespace {
+
+// How far each level's hinge lies outside the x-interval of its neighbours' (see the header).
+std::vector<double> continuity_residuals(const std::vector<ZoneLevel>& v, bool upper) {
+  const std::size_t n = v.size();
+  std::vector<double> r(n, 0.0);
+  if (n < 3) return r;
+  auto x = [&](std::size_t i) { return upper ? v[i].upper_x_m : v[i].lower_x_m; };
+  auto y = [&](std::size_t i) { return v[i].elevation_m; };
+  auto outside = [](double xi, double a, double b) {
+    return xi - std::clamp(xi, std::min(a, b), std::max(a, b));
+  };
+  // the straight continuation of levels a, b to the elevation of level e
+  auto continued = [&](std::size_t a, std::size_t b, std::size_t e) {
+    const double dy = y(b) - y(a);
+    return std::fabs(dy) > 1e-12 ? x(b) + (x(b) - x(a)) * (y(e) - y(b)) / dy : x(b);
+  };
+  for (std::size_t i = 1; i + 1 < n; ++i) r[i] = outside(x(i), x(i - 1), x(i + 1));
+  r[0] = outside(x(0), x(1), continued(2, 1, 0));
+  r[n - 1] = outside(x(n - 1), x(n - 2), continued(n - 3, n - 2, n - 1));
+  return r;
+}
+
+double median_abs(std::vector<double> v) {
+  for (double& e : v) e = std::fabs(e);
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? kNaN : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// The continuity residuals of both bounds with their tolerances.
+struct Judged {
+  std::vector<double> r[2];
+  double tol[2] = {0, 0};
+  double excess = 0;  // sum over both bounds of max(0, |r| - tol)
+};
+
+Judged judge(const std::vector<ZoneLevel>& v, const ContinuityOptions& o) {
+  Judged j;
+  for (int b = 0; b < 2; ++b) {
+    j.r[b] = continuity_residuals(v, b == 0);
+    j.tol[b] = std::max(o.min_jump_m, 3.0 * 1.4826 * median_abs(j.r[b]));
+    for (const double e : j.r[b]) j.excess += std::max(0.0, std::fabs(e) - j.tol[b]);
+  }
+  return j;
+}
+
+void enforce_continuity(DistortionZone& z, const ContinuityOptions& o) {
+  if (!o.enabled) return;
+  while (z.levels.size() > 3) {
+    const Judged now = judge(z.levels, o);
+    if (now.excess == 0) return;
+    // of the levels with an outlier, the one whose removal leaves the bounds most continuous
+    // (a level next to a true outlier looks out of line too; removing it does not help)
+    std::size_t best = z.levels.size();
+    double best_left = kInf;
+    for (std::size_t i = 0; i < z.levels.size(); ++i) {
+      const bool out = std::fabs(now.r[0][i]) > now.tol[0] || std::fabs(now.r[1][i]) > now.tol[1];
+      if (!out) continue;
+      std::vector<ZoneLevel> rest = z.levels;
+      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+      const double left = judge(rest, o).excess;
+      if (left < best_left) best_left = left, best = i;
+    }
+    const int b = std::fabs(now.r[0][best]) / now.tol[0] >= std::fabs(now.r[1][best]) / now.tol[1] ? 0 : 1;
+    z.set_aside.push_back({z.levels[best].tag, z.levels[best].elevation_m, b == 0, now.r[b][best], now.tol[b]});
+    z.levels.erase(z.levels.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+}
+
+}  // namespace
+
 DistortionZone distortion_zone(std::span<const LayerHinges> layers,
-                               std::size_t top_layers_for_dip, double dip_max_elevation_m) {
+                               std::size_t top_layers_for_dip, double dip_max_elevation_m,
+                               const ContinuityOptions& continuity) {
   DistortionZone z;
   for (const LayerHinges& l : layers) {
     if (!l.hinges.found()) continue;
@@ -58,6 +131,7 @@ DistortionZone distortion_zone(std::span<const LayerHinges> layers,
   std::stable_sort(z.levels.begin(), z.levels.end(), [](const ZoneLevel& a, const ZoneLevel& b) {
     return a.elevation_m < b.elevation_m;
   });
+  enforce_continuity(z, continuity);
   if (!z.levels.empty()) {
     double s = 0, mx = -kInf;
     for (const ZoneLevel& v : z.levels) {

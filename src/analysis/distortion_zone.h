@@ -23,6 +23,21 @@
 // layer to the next) is not a dip of the rupture: the dip is then not found (NaN, with the
 // reason in dip_not_found), never a number outside (0, 90).
 //
+// Continuity of the bounds [decision; issue 15]: a bound is a continuous line through the
+// layers, so a hinge that jumps away from its neighbours and back (a secondary bend picked on
+// one layer) is not part of it.  For each bound separately, a level's residual is how far its
+// hinge's x lies outside the interval spanned by the hinges of the levels just below and just
+// above it (0 when it lies between them, as on any bound that runs steadily one way, however
+// fast it flattens); the lowest and highest levels have one neighbour, and their interval runs
+// from it to the straight continuation (in elevation) of the two nearest levels.  A residual
+// is an outlier when it exceeds max(min_jump_m, 3 x 1.4826 x the median absolute residual of
+// that bound).  A level next to a true outlier looks out of line too, so of the levels with an
+// outlier the one set aside is the one whose removal leaves the least total excess (residual
+// beyond tolerance, both bounds); of two that leave the same, the lower.  The residuals are
+// recomputed without it, and so on while an outlier is left and more than three levels
+// remain.  A level set aside keeps neither hinge:
+// it is listed in `set_aside` with its residual, and widths, bounds and the dip use the others.
+//
 // Throw at which the rupture reaches the surface [decision, the paper is silent]: a buried
 // fault spreads each increment of uplift over a surface width of the order of the bed
 // thickness H or more; once the shear band outcrops, each further increment is taken up across
@@ -64,8 +79,23 @@ struct ZoneLevel {
   double band_width_m = kNaN;                 // zone_width_at(centre_y) (NaN outside)
 };
 
+struct SetAsideLevel {
+  int tag = 0;
+  double elevation_m = kNaN;
+  bool upper = true;                  // which bound's hinge jumped
+  double residual_m = kNaN;           // its distance (x) from the line through its neighbours
+  double tolerance_m = kNaN;          // the outlier threshold it exceeded
+};
+
+struct ContinuityOptions {
+  bool enabled = true;
+  double min_jump_m = 0.015;          // never call a residual below this an outlier (5 largest
+                                      // disk diameters: grain-scale scatter of a hinge is less)
+};
+
 struct DistortionZone {
   std::vector<ZoneLevel> levels;      // layers with both hinges, ascending elevation
+  std::vector<SetAsideLevel> set_aside;  // levels whose hinge broke the bound's continuity
   double near_surface_dip_deg = kNaN; // see the header comment; NaN when not found
   std::string dip_not_found;          // why it is NaN ("" when found)
   LineXofY near_surface_line;         // the fitted line x = a + b y
@@ -94,7 +124,8 @@ std::vector<LayerHinges> layer_hinges_from_disks(Values x0_m, Values y0_m, Value
 // broad bend where the surface starts to fall, not the rupture).
 DistortionZone distortion_zone(std::span<const LayerHinges> layers,
                                std::size_t top_layers_for_dip = 3,
-                               double dip_max_elevation_m = kInf);
+                               double dip_max_elevation_m = kInf,
+                               const ContinuityOptions& continuity = {});
 
 // x of the upper (hanging-wall-side) or lower (footwall-side) bound at elevation y (linear in y
 // between hinges; NaN outside the bound's elevation range).

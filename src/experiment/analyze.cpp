@@ -525,6 +525,17 @@ Json zone_json(const RunAnalysis& a) {
     levels.push(std::move(e));
   }
   z.set("levels", std::move(levels));
+  Json aside = Json::array();  // levels whose hinge broke a bound's continuity (distortion_zone.h)
+  for (const analysis::SetAsideLevel& l : a.zone.set_aside) {
+    Json e = Json::object();
+    e.set("layer", l.tag);
+    set_length(e, "elevation", l.elevation_m, N);
+    e.set("bound", l.upper ? "upper" : "lower");
+    set_length(e, "residual", l.residual_m, N);
+    set_length(e, "tolerance", l.tolerance_m, N);
+    aside.push(std::move(e));
+  }
+  z.set("set_aside_levels", std::move(aside));
   std::size_t both = 0;
   for (const analysis::LayerHinges& h : a.hinges) both += h.hinges.found() ? 1 : 0;
   z.set("layers", static_cast<long>(a.hinges.size()));

@@ -76,17 +76,26 @@ TEST(DistortionZone, RuptureCurvingOverTheFootwallFlattensTheNearSurfaceDip) {
   // the surface layer's hanging-wall hinge far back over the hanging wall makes the line lean
   // back (> 90): no dip of a rupture, so not found (never a number outside (0, 90)); left out
   // by dip_max_elevation_m, the dip is that of the layers below
+  // (with the bounds' continuity rule off: with it on, that hinge is set aside first)
   layers[9].hinges.hanging_wall.x_m -= 0.15;
-  const DistortionZone back = distortion_zone(layers, 3);
+  ContinuityOptions off;
+  off.enabled = false;
+  const DistortionZone back = distortion_zone(layers, 3, kInf, off);
   EXPECT_TRUE(std::isnan(back.near_surface_dip_deg));
   EXPECT_NE(back.dip_not_found.find("outside (0, 90)"), std::string::npos) << back.dip_not_found;
-  EXPECT_TRUE(distortion_zone(layers, 3, 0.19).dip_not_found.empty());
-  EXPECT_NEAR(distortion_zone(layers, 3, 0.19).near_surface_dip_deg, 45.0, 1e-9);
+  EXPECT_TRUE(distortion_zone(layers, 3, 0.19, off).dip_not_found.empty());
+  EXPECT_NEAR(distortion_zone(layers, 3, 0.19, off).near_surface_dip_deg, 45.0, 1e-9);
   // layers 8, 7 and 6 (0.16, 0.14, 0.12 m): one of them on the 60 degree part
-  const double d3 = distortion_zone(layers, 3, 0.17).near_surface_dip_deg;
+  const double d3 = distortion_zone(layers, 3, 0.17, off).near_surface_dip_deg;
   EXPECT_GT(d3, 45.0);
   EXPECT_LT(d3, 60.0);
-  EXPECT_EQ(distortion_zone(layers, 3, 0.19).levels.size(), 9u);  // the bounds keep every layer
+  EXPECT_EQ(distortion_zone(layers, 3, 0.19, off).levels.size(), 9u);  // the bounds keep every layer
+  // with the rule on, the top layer's jump back of 150 mm is set aside (and no other level) and
+  // the dip is the 45 degrees of the layers below it
+  const DistortionZone kept = distortion_zone(layers, 3);
+  ASSERT_EQ(kept.set_aside.size(), 1u);
+  EXPECT_EQ(kept.set_aside[0].tag, 10);
+  EXPECT_NEAR(kept.near_surface_dip_deg, 45.0, 1e-9);
 }
 
 TEST(DistortionZone, LayerHingesFromShapes) {
@@ -174,4 +183,78 @@ TEST(DistortionZone, FirstThrowSlopeExceeds) {
   std::vector<double> bad = {0.01, 0.005};
   EXPECT_THROW(first_throw_slope_exceeds(bad, s.x, std::span(s.profiles).first(2), 10.0, o),
                std::invalid_argument);
+}
+
+namespace {
+// Layers whose hinges are given directly: upper at x_up(k), lower 30 mm beyond, 20 mm apart.
+std::vector<LayerHinges> given_hinges(const std::vector<double>& x_up, double uplift = 0.01) {
+  std::vector<LayerHinges> layers;
+  for (std::size_t k = 0; k < x_up.size(); ++k) {
+    LayerHinges l;
+    l.tag = static_cast<int>(k + 1);
+    l.elevation_m = 0.02 * static_cast<double>(k + 1);
+    l.hinges.hanging_wall.found = l.hinges.footwall.found = true;
+    l.hinges.hanging_wall.x_m = x_up[k];
+    l.hinges.hanging_wall.y_m = l.elevation_m + uplift;
+    l.hinges.footwall.x_m = x_up[k] + 0.03;
+    l.hinges.footwall.y_m = l.elevation_m;
+    layers.push_back(l);
+  }
+  return layers;
+}
+}  // namespace
+
+// The case: the hanging-wall hinge at 110 mm on the layers around one at 140 mm (a
+// secondary bend picked on one layer): that level is set aside, the rest keep a 30 mm width.
+TEST(DistortionZone, AHingeThatJumpsAwayAndBackIsSetAside) {
+  std::vector<double> x;
+  for (int k = 0; k < 9; ++k) x.push_back(0.10 + 0.0115 * k);  // a 60 degree bound
+  x[4] += 0.030;                                               // one layer's hinge 30 mm off
+  const DistortionZone z = distortion_zone(given_hinges(x));
+  ASSERT_EQ(z.set_aside.size(), 1u);
+  EXPECT_EQ(z.set_aside[0].tag, 5);
+  EXPECT_TRUE(z.set_aside[0].upper);
+  EXPECT_NEAR(z.set_aside[0].residual_m, 0.030 - 0.0115, 1e-9);  // beyond the layer above
+  EXPECT_DOUBLE_EQ(z.set_aside[0].tolerance_m, 0.015);
+  ASSERT_EQ(z.levels.size(), 8u);
+  for (const ZoneLevel& v : z.levels) EXPECT_NE(v.tag, 5);
+  // the same layer with the footwall-side hinge off instead: the lower bound's outlier
+  std::vector<LayerHinges> l2 = given_hinges(std::vector<double>(x.begin(), x.end()));
+  l2[4].hinges.hanging_wall.x_m -= 0.030;  // back in line
+  l2[4].hinges.footwall.x_m -= 0.030 + 0.035;  // 35 mm short of its bound
+  const DistortionZone z2 = distortion_zone(l2);
+  ASSERT_EQ(z2.set_aside.size(), 1u);
+  EXPECT_FALSE(z2.set_aside[0].upper);
+  EXPECT_NEAR(z2.set_aside[0].residual_m, -(0.035 - 0.0115), 1e-9);
+}
+
+// A bound that bends steadily (a band flattening toward the surface) and one with grain-scale
+// scatter (+-3 mm) lose no level; a jump back is set aside, inside or at the top.
+TEST(DistortionZone, SmoothOrScatteredBoundsKeepEveryLevel) {
+  std::vector<double> curved, scattered;
+  for (int k = 0; k < 10; ++k) {
+    curved.push_back(0.10 + 0.01 * k + 0.0015 * k * k);           // steadily flatter
+    scattered.push_back(0.10 + 0.0115 * k + (k % 2 ? 0.003 : -0.003));  // +-3 mm
+  }
+  EXPECT_TRUE(distortion_zone(given_hinges(curved)).set_aside.empty());
+  EXPECT_TRUE(distortion_zone(given_hinges(scattered)).set_aside.empty());
+  EXPECT_EQ(distortion_zone(given_hinges(curved)).levels.size(), 10u);
+  // the case in a steadily flattening bound: one layer back at the hinge of the layer
+  // below it and 20 mm more; at the top level the same jump back is an outlier too
+  std::vector<double> top = curved;
+  top[8] = top[6] - 0.02;  // back beyond the layer below it
+  const DistortionZone z = distortion_zone(given_hinges(top));
+  ASSERT_EQ(z.set_aside.size(), 1u);
+  EXPECT_EQ(z.set_aside[0].tag, 9);
+  std::vector<double> end = curved;
+  end[9] = end[7] - 0.02;  // (further back than the level below it: the top level is the outlier)
+  const DistortionZone ze = distortion_zone(given_hinges(end));
+  ASSERT_EQ(ze.set_aside.size(), 1u);
+  EXPECT_EQ(ze.set_aside[0].tag, 10);
+  // off: every level stays
+  ContinuityOptions off;
+  off.enabled = false;
+  EXPECT_EQ(distortion_zone(given_hinges(top), 3, kInf, off).levels.size(), 10u);
+  // three levels: nothing to compare with, nothing set aside
+  EXPECT_TRUE(distortion_zone(given_hinges({0.1, 0.2, 0.1})).set_aside.empty());
 }
