@@ -197,7 +197,8 @@ class Axes {
   Color peek_color() const { return cycle_color(cycle_); }
 
  private:
-  friend class Renderer;
+  friend class Layout;  // plot_layout.h
+  friend class Painter;  // plot_draw.h
   struct LineItem {
     std::vector<double> x{}, y{};
     Style s;
@@ -259,7 +260,8 @@ class Figure {
   double png_scale() const { return png_scale_; }
 
  private:
-  friend class Renderer;
+  friend class Layout;  // plot_layout.h
+  friend class Painter;  // plot_draw.h
   double width_, height_;
   int rows_, cols_;
   std::vector<Axes> axes_{};  // row-major
