@@ -1,4 +1,4 @@
-// Escaping text for the markup the output layer writes: SVG (plot.cpp), VTK XML (vtk.cpp) and
+// Escaping text for the markup the output layer writes: SVG (plot_svg.cpp), VTK XML (vtk.cpp) and
 // HTML (report.cpp) share one function, because XML 1.0 and HTML5 accept the same escapes.
 #pragma once
 
