@@ -24,10 +24,10 @@
 
 namespace scarp::config_detail {
 
-// Parses a TOML document with the experiment loader's workaround for toml++ 3.3's undefined
-// behaviour on some code points (experiment_toml.cpp).  A syntax error is an InputError of one
-// line, `name:line:column: TOML syntax error: ...`.  Text that comes out of the table (keys,
-// string values) must go through text_back().
+// Parses a TOML document through the workaround for toml++ 3.3's undefined behaviour on some
+// code points (toml_unicode_workaround.h).  A syntax error is an InputError of one line,
+// `name:line:column: TOML syntax error: ...`.  Text that comes out of the table (keys, string
+// values) must go through text_back().
 toml::table parse_document(std::string_view text, const std::string& name);
 std::string text_back(std::string_view s);
 
