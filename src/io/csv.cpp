@@ -40,7 +40,8 @@ std::size_t CsvTable::column(const std::string& name) const {
     if (columns[c] == name) return c;
   std::string have;
   for (const auto& c : columns) have += (have.empty() ? "" : ",") + c;
-  throw InputError(path + ":1: missing column '" + name + "' (header has: " + have + ")");
+  throw InputError(path + ":" + std::to_string(header_line) + ": missing column '" + name +
+                   "' (header has: " + have + ")");
 }
 
 std::vector<double> CsvTable::values(const std::string& name) const {
@@ -72,6 +73,7 @@ CsvTable parse_csv(const std::string& text, const std::string& name,
           if (cells[d] == cells[c]) throw InputError(where + "duplicate column '" + cells[c] + "'");
       }
       t.columns = cells;
+      t.header_line = ln;
       have_header = true;
       continue;
     }

@@ -12,6 +12,7 @@ struct CsvTable {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;       // rows[r][c]
   std::vector<long> line_of_row;                // 1-based source line of each row
+  long header_line = 1;                         // 1-based source line of the header
   // Index of a column; throws InputError naming the file if it is missing.
   std::size_t column(const std::string& name) const;
   std::vector<double> values(const std::string& name) const;
