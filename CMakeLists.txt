@@ -48,6 +48,7 @@ endif()
 # One static library per architectural layer; each globs its own folder so that adding a
 # source file never needs a CMake edit.  Dependencies point downward only:
 #   cli -> experiment -> {analysis, output, io, config} -> engine
+# and among the middle ones output -> {analysis, io}, config -> io (the measured-data CSVs).
 function(scarp_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -64,7 +65,7 @@ endfunction()
 
 scarp_module(engine DEPS OpenMP::OpenMP_CXX fmt::fmt)
 scarp_module(io DEPS scarp_engine ZLIB::ZLIB)
-scarp_module(config DEPS scarp_engine tomlplusplus::tomlplusplus)
+scarp_module(config DEPS scarp_engine scarp_io tomlplusplus::tomlplusplus)
 scarp_module(analysis DEPS scarp_engine fmt::fmt)
 scarp_module(output DEPS scarp_analysis scarp_io PkgConfig::CAIRO)
 scarp_module(experiment DEPS scarp_engine scarp_io scarp_config scarp_analysis scarp_output fmt::fmt)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "engine/errors.h"
+#include "io/measured_data.h"
 
 namespace scarp {
 
@@ -721,13 +722,23 @@ ExperimentConfig parse_collect(std::string_view text, const std::string& name, C
   return c;
 }
 
-void check_readable(const std::string& path_key, const std::string& file, Ctx& ctx) {
+// A measured-data file named by the key path_key (if any): it opens, and read(file) -- the
+// reader that calibration or analysis uses later (io/measured_data.h) -- accepts it; its
+// message (file:line: what) follows the key's position.
+template <class Read>
+void check_measured(const std::string& path_key, const std::string& file, Read read, Ctx& ctx) {
   if (file.empty()) return;
-  std::ifstream f(file, std::ios::binary);
-  if (!f)
+  if (!std::ifstream(file, std::ios::binary)) {
     ctx.error(ctx.pos(path_key), quote(path_key) + " = " + quote(file) + ": cannot open the file (" +
                                     std::strerror(errno) +
                                     "); relative paths are relative to the current directory");
+    return;
+  }
+  try {
+    (void)read(file);
+  } catch (const InputError& e) {
+    ctx.error(ctx.pos(path_key), quote(path_key) + ": " + e.what());
+  }
 }
 
 // The keys for which keep(table, key) holds, as TOML.
@@ -782,8 +793,10 @@ ExperimentConfig load_experiment(const std::string& path) {
   Ctx ctx;
   ExperimentConfig c = parse_collect(ss.str(), path, ctx);
   if (ctx.errors.empty()) {
-    check_readable("calibration.measured_csv", c.calibration.measured_csv, ctx);
-    check_readable("output.measured_profiles_csv", c.output.measured_profiles_csv, ctx);
+    check_measured("calibration.measured_csv", c.calibration.measured_csv,
+                   read_measured_settlements, ctx);
+    check_measured("output.measured_profiles_csv", c.output.measured_profiles_csv,
+                   read_measured_profiles, ctx);
   }
   if (!ctx.errors.empty()) ctx.raise();
   return c;

@@ -16,8 +16,11 @@
 
 namespace scarp {
 
-// Reads and validates an experiment file; source_path of the result is `path`.  Also checks
-// that the optional measured-data files it names can be opened.  Throws InputError.
+// Reads and validates an experiment file; source_path of the result is `path`.  Also reads and
+// validates the optional measured-data files it names (calibration.measured_csv,
+// output.measured_profiles_csv: io/measured_data.h), so that a bad one is refused before any
+// stage runs, its problem after the key's position: `exp.toml:31:16:
+// 'calibration.measured_csv': settle.csv:4: column 'g_level': ...`.  Throws InputError.
 ExperimentConfig load_experiment(const std::string& path);
 
 // Parses and validates TOML text; `name` is the file name used in messages (and stored as
@@ -25,7 +28,8 @@ ExperimentConfig load_experiment(const std::string& path);
 ExperimentConfig parse_experiment(std::string_view toml, const std::string& name);
 
 // Validates a configuration built in code (or edited after loading, e.g. by a command-line
-// override) with the same rules; `name` prefixes the messages.  Throws InputError.
+// override) with the same rules; `name` prefixes the messages.  Touches no file (the
+// measured-data files are checked by load_experiment).  Throws InputError.
 void validate_experiment(const ExperimentConfig& config, const std::string& name = "<config>");
 
 // The full resolved configuration as TOML: every key, in the documented order, numbers in

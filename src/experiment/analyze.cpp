@@ -32,35 +32,6 @@ using analysis::kNaN;
 // ---------------------------------------------------------------------------------------------
 // inputs
 
-std::vector<MeasuredProfile> read_measured_profiles(const std::string& path) {
-  const CsvTable t = read_csv(path, {"x_mm", "dy_mm", "throw_mm", "g_level"});
-  const std::size_t cx = t.column("x_mm"), cd = t.column("dy_mm"), ct = t.column("throw_mm"),
-                    cg = t.column("g_level");
-  std::map<std::pair<long, long>, MeasuredProfile> by;  // keyed on (g, throw) in micro units
-  for (const auto& row : t.rows) {
-    const auto key = std::make_pair(std::lround(row[cg] * 1e6), std::lround(row[ct] * 1e3));
-    MeasuredProfile& m = by[key];
-    m.g_level = row[cg];
-    m.throw_m = row[ct] * 1e-3;
-    m.x_m.push_back(row[cx] * 1e-3);
-    m.dy_m.push_back(row[cd] * 1e-3);
-  }
-  std::vector<MeasuredProfile> out;
-  for (auto& kv : by) {
-    const MeasuredProfile& m = kv.second;  // (clang 14 cannot capture a structured binding)
-    std::vector<std::size_t> order(m.x_m.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return m.x_m[a] < m.x_m[b]; });
-    MeasuredProfile s;
-    s.g_level = m.g_level;
-    s.throw_m = m.throw_m;
-    for (std::size_t i : order) s.x_m.push_back(m.x_m[i]), s.dy_m.push_back(m.dy_m[i]);
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
 ProfileSet read_profiles(const std::string& dir) {
   const CsvTable t = read_csv(dir + "/profiles.csv", {"x_mm"});
   ProfileSet p;

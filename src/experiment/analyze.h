@@ -26,17 +26,9 @@
 #include "analysis/windows.h"
 #include "config/experiment.h"
 #include "experiment/stage.h"
+#include "io/measured_data.h"  // MeasuredProfile, read_measured_profiles
 
 namespace scarp {
-
-// Measured surface profiles (output.measured_profiles_csv: x_mm, dy_mm, throw_mm, g_level),
-// one entry per (g-level, throw), points sorted by x.
-struct MeasuredProfile {
-  double g_level = 0;
-  double throw_m = 0;
-  std::vector<double> x_m, dy_m;
-};
-std::vector<MeasuredProfile> read_measured_profiles(const std::string& csv_path);
 
 // A run's captured profiles (profiles.csv + the throws reached from reaction.csv).
 struct ProfileSet {

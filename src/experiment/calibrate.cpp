@@ -19,6 +19,7 @@
 #include "experiment/specimen.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "io/measured_data.h"
 #include "output/json.h"
 #include "output/plot.h"
 
@@ -317,13 +318,9 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
           g, r.gamma_kN_m3, r.height_m, cal.B_kPa, cal.m, g0));
   } else {
     r.measured_source = cal.measured_csv;
-    const CsvTable t = read_csv(cal.measured_csv, {"g_level", "settlement_mm"});
-    r.measured_g = t.values("g_level");
-    for (std::size_t k = 1; k < r.measured_g.size(); ++k)
-      if (!(r.measured_g[k] > r.measured_g[k - 1]))
-        throw InputError(cal.measured_csv + ": line " + std::to_string(t.line_of_row[k]) +
-                         ": g_level must increase down the file");
-    for (double s : t.values("settlement_mm")) r.measured_settlement_m.push_back(s * 1e-3);
+    const MeasuredSettlements m = read_measured_settlements(cal.measured_csv);
+    r.measured_g = m.g_level;
+    for (double s : m.settlement_mm) r.measured_settlement_m.push_back(s * 1e-3);
     r.fit = analysis::fit_eq2(r.measured_g, r.measured_settlement_m, r.gamma_kN_m3, r.height_m,
                               g0);
   }

@@ -180,3 +180,22 @@ TEST_F(BadInput, GoodInputRuns) {
                           "\"lane_balls\": [2]"})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " not in " << r.out;
 }
+
+TEST_F(BadInput, BadMeasuredDataIsRefusedBeforeAnyStage) {
+  // The measured-data CSVs an experiment names are read when it is loaded: a bad one stops the
+  // command with one line naming the CSV and its line, before the stage makes its folder.
+  const fs::path settle = write("settle.csv", "g_level,settlement_mm\n1,0\n10,-nan\n");
+  const fs::path exp =
+      write("exp.toml", "[calibration]\nmeasured_csv = \"" + settle.string() + "\"\n");
+  const fs::path out = dir_ / "out";
+  Result r = run("calibrate " + quote(exp.string()) + " --quiet --out " + quote(out.string()));
+  expect_one_line_error(r, {exp.string() + ":2:16: 'calibration.measured_csv': ",
+                            settle.string() + ":3: column 'settlement_mm': value is not finite"});
+  EXPECT_FALSE(fs::exists(out / "calibrate"));
+
+  const fs::path prof = write("profiles.csv", "x_mm,dy_mm,g_level\n0,1,80\n");
+  write("exp.toml", "[output]\nmeasured_profiles_csv = \"" + prof.string() + "\"\n");
+  r = run("analyze " + quote(exp.string()));
+  expect_one_line_error(r, {"'output.measured_profiles_csv': ",
+                            prof.string() + ":1: missing column 'throw_mm'"});
+}

@@ -1,13 +1,17 @@
 // The experiment file: strict parsing, one-line messages with file:line:column, dump round trip,
 // fingerprint.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
+#include "io/measured_data.h"
 
 using namespace scarp;
 
@@ -338,6 +342,112 @@ TEST(ExperimentToml, LoadFile) {
     EXPECT_NE(std::string(e.what()).find("missing.toml: cannot open the experiment file"),
               std::string::npos);
   }
+  std::filesystem::remove_all(dir);
+}
+
+// The measured-data CSVs an experiment names are read and validated when it is loaded, before
+// any stage runs: one line, the key's position, then the CSV's file and line.
+TEST(ExperimentToml, LoadRefusesBadMeasuredData) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("scarp_test_measured_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string toml = (dir / "exp.toml").string(), csv = (dir / "data.csv").string();
+  // The message of loading an experiment whose `key` (in `table`) names a CSV of `text`.
+  const auto error_with = [&](const char* table, const char* key, const std::string& text) {
+    std::ofstream(csv, std::ios::binary) << text;
+    std::ofstream(toml) << "[" << table << "]\n" << key << " = \"" << csv << "\"\n";
+    try {
+      load_experiment(toml);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "expected an InputError for " << key << " with:\n" << text;
+    return std::string();
+  };
+  const auto settlements = [&](const std::string& text) {
+    return error_with("calibration", "measured_csv", text);
+  };
+  const auto profiles = [&](const std::string& text) {
+    return error_with("output", "measured_profiles_csv", text);
+  };
+  const std::string s = toml + ":2:16: 'calibration.measured_csv': " + csv;
+  const std::string p = toml + ":2:25: 'output.measured_profiles_csv': " + csv;
+  const std::pair<std::string, std::string> cases[] = {
+      {settlements("g_level,settle_mm\n1,0\n10,0.1\n"),
+       s + ":1: missing column 'settlement_mm' (header has: g_level,settle_mm)"},
+      {settlements("# measured\ng_level,settle_mm\n1,0\n"),  // the header's own line
+       s + ":2: missing column 'settlement_mm' (header has: g_level,settle_mm)"},
+      {settlements("g_level,settlement_mm\n1,0\n10,abc\n"),
+       s + ":3: column 'settlement_mm': 'abc' is not a number"},
+      {settlements("g_level,settlement_mm\n1,0\n10,nan\n"),
+       s + ":3: column 'settlement_mm': value is not finite"},
+      {settlements("g_level,settlement_mm\n-1,0\n10,0.1\n"),
+       s + ":2: column 'g_level': -1 is below 1 (g-levels are >= 1 g)"},
+      {settlements("g_level,settlement_mm\n1,0\n40,0.3\n20,0.2\n"),
+       s + ":4: column 'g_level': 20 after 40: the g-levels must increase down the file"},
+      {settlements("g_level,settlement_mm\n1,0\n"),
+       s + ": 1 row of measured settlements; at least two g-levels are needed (the settlements "
+           "are relative to the first)"},
+      {settlements("g_level,settlement_mm\n1,0\n10\n"),
+       s + ":3: expected 2 values, found 1"},
+      {settlements(""), s + ": empty file (expected a header line)"},
+      {profiles("x_mm,dy_mm,throw_mm\n0,1,2\n"),
+       p + ":1: missing column 'g_level' (header has: x_mm,dy_mm,throw_mm)"},
+      {profiles("x_mm,dy_mm,throw_mm,g_level\n0,1,2,1\n5,0,-2,1\n"),
+       p + ":3: column 'throw_mm': -2 is negative (throws are >= 0 mm)"},
+      {profiles("x_mm,dy_mm,throw_mm,g_level\n0,1,2,0.5\n"),
+       p + ":2: column 'g_level': 0.5 is below 1 (g-levels are >= 1 g)"},
+      {profiles("x_mm,dy_mm,throw_mm,g_level\n0,-nan,2,1\n"),
+       p + ":2: column 'dy_mm': value is not finite"},
+      {profiles("x_mm,dy_mm,throw_mm,g_level\n0,1 mm,2,1\n"),
+       p + ":2: column 'dy_mm': '1 mm' is not a number"},
+      {profiles("x_mm,dy_mm,throw_mm,g_level\n"), p + ": no measured profile points (no rows)"},
+  };
+  for (const auto& [got, want] : cases) {
+    EXPECT_EQ(got, want);
+    EXPECT_TRUE(one_line(got)) << got;
+  }
+  // a missing file: named, with the key's position
+  std::filesystem::remove(csv);
+  std::ofstream(toml) << "[output]\nmeasured_profiles_csv = \"" << csv << "\"\n";
+  try {
+    load_experiment(toml);
+    ADD_FAILURE() << "a missing measured_profiles_csv was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(toml + ":2:25: 'output.measured_profiles_csv' = '" +
+                                              csv + "': cannot open the file",
+                                          0),
+              0u)
+        << e.what();
+  }
+  // both files bad: both reported, in file order
+  std::ofstream(csv) << "g_level,settlement_mm\n1,0\n";
+  std::ofstream(toml) << "[calibration]\nmeasured_csv = \"" << csv
+                      << "\"\n[output]\nmeasured_profiles_csv = \"" << csv << "\"\n";
+  try {
+    load_experiment(toml);
+    ADD_FAILURE() << "bad measured data was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    const std::size_t nl = m.find('\n');
+    ASSERT_NE(nl, std::string::npos) << m;
+    EXPECT_EQ(
+        m.substr(0, nl).rfind(toml + ":2:16: 'calibration.measured_csv': " + csv + ": 1 row", 0),
+        0u)
+        << m;
+    EXPECT_EQ(m.substr(nl + 1).rfind(toml + ":4:25: 'output.measured_profiles_csv': " + csv +
+                                         ":1: missing column 'x_mm'",
+                                     0),
+              0u)
+        << m;
+  }
+  // good files load, and give what calibration and analysis read
+  std::ofstream(csv) << "g_level,settlement_mm,note\n1,0,0\n10,0.15,1\n80,0.7,2\n";
+  std::ofstream(toml) << "[calibration]\nmeasured_csv = \"" << csv << "\"\n";
+  EXPECT_EQ(load_experiment(toml).calibration.measured_csv, csv);
+  const MeasuredSettlements ms = read_measured_settlements(csv);
+  EXPECT_EQ(ms.g_level, (std::vector<double>{1, 10, 80}));
+  EXPECT_EQ(ms.settlement_mm, (std::vector<double>{0, 0.15, 0.7}));
   std::filesystem::remove_all(dir);
 }
 
