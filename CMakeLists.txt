@@ -13,7 +13,6 @@ option(SCARP_WERROR "Treat warnings as errors on project code" ON)
 option(SCARP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SCARP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SCARP_BUILD_TESTS "Build the unit tests" ON)
-option(SCARP_BUILD_BENCH "Build the micro-benchmarks" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -48,6 +47,7 @@ endif()
 # One static library per architectural layer; each globs its own folder so that adding a
 # source file never needs a CMake edit.  Dependencies point downward only:
 #   cli -> experiment -> {analysis, output, io, config} -> engine
+# and among the middle ones output -> {analysis, io}, config -> io (the measured-data CSVs).
 function(scarp_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -64,7 +64,7 @@ endfunction()
 
 scarp_module(engine DEPS OpenMP::OpenMP_CXX fmt::fmt)
 scarp_module(io DEPS scarp_engine ZLIB::ZLIB)
-scarp_module(config DEPS scarp_engine tomlplusplus::tomlplusplus)
+scarp_module(config DEPS scarp_engine scarp_io tomlplusplus::tomlplusplus)
 scarp_module(analysis DEPS scarp_engine fmt::fmt)
 scarp_module(output DEPS scarp_analysis scarp_io PkgConfig::CAIRO)
 scarp_module(experiment DEPS scarp_engine scarp_io scarp_config scarp_analysis scarp_output fmt::fmt)
@@ -110,15 +110,6 @@ if(SCARP_BUILD_TESTS)
     add_test(NAME ${_n} COMMAND ${_n})
     set_tests_properties(${_n} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   endforeach()
-endif()
-
-if(SCARP_BUILD_BENCH)
-  find_package(benchmark QUIET)
-  file(GLOB _bsrc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
-  if(benchmark_FOUND AND _bsrc)
-    add_executable(scarp_microbench ${_bsrc})
-    target_link_libraries(scarp_microbench PRIVATE scarp_experiment benchmark::benchmark)
-  endif()
 endif()
 
 if(SCARP_FUZZ)
