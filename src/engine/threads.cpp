@@ -37,7 +37,7 @@ ThreadGovernor::ThreadGovernor(int max, Options o)
 
 long ThreadGovernor::steps_left() const {
   if (max_ == 1) return std::numeric_limits<long>::max();
-  const long chunk = probing_ ? o_.probe_steps : o_.run_steps;
+  const long chunk = probing_ ? o_.probe_steps : (first_ ? o_.first_steps : o_.run_steps);
   return std::max(1L, chunk - chunk_steps_);
 }
 
@@ -74,8 +74,15 @@ void ThreadGovernor::report(long steps, double seconds) {
     chunk_seconds_ = 0;
     return;
   }
-  if (chunk_steps_ < o_.run_steps) return;
+  if (chunk_steps_ < (first_ ? o_.first_steps : o_.run_steps)) return;
   run_rate_ = static_cast<double>(chunk_steps_) / std::max(chunk_seconds_, 1e-12);
+  if (first_) {  // probe at once: on a busy machine every chunk on too many threads costs
+    first_ = false;
+    chunk_steps_ = 0;
+    chunk_seconds_ = 0;
+    start_probe();
+    return;
+  }
   since_probe_ += chunk_steps_;
   chunk_steps_ = 0;
   chunk_seconds_ = 0;

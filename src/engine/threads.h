@@ -37,11 +37,12 @@ class SpinSleepBarrier {
 class ThreadGovernor {
  public:
   struct Options {
+    long first_steps = 300;  // the first chunk: a run on a busy machine learns it early
     long run_steps = 1000;
-    long probe_steps = 300;
+    long probe_steps = 150;
     long max_run_steps = 32000;
     double margin = 0.03;
-    double change = 0.25;
+    double change = 0.4;
   };
   explicit ThreadGovernor(int max = 1) : ThreadGovernor(max, Options{}) {}
   ThreadGovernor(int max, Options o);
@@ -65,6 +66,7 @@ class ThreadGovernor {
   int last_direction_ = -1;
   long stretch_ = 0;          // steps between probes
   long since_probe_ = 0;      // steps on current_ since the last probe
+  bool first_ = true;         // the first chunk (first_steps) is not over
   long chunk_steps_ = 0;      // measured in this chunk (run_steps, or the probe)
   double chunk_seconds_ = 0;
   double run_rate_ = 0;       // steps per second on current_, last stretch

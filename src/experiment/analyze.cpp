@@ -624,6 +624,15 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
     if (ds[i].ok && (!std::isfinite(a.max_shear_strain) || ds[i].shear > a.max_shear_strain))
       a.max_shear_strain = ds[i].shear;
   }
+  {  // the band from the strain field, in slabs at the marker layers' elevations (not the surface's)
+    analysis::BandOptions bo;
+    for (double y = c.specimen.marker_spacing_m; y < c.specimen.height_m - 0.5 * c.specimen.marker_spacing_m;
+         y += c.specimen.marker_spacing_m)
+      bo.elevations_m.push_back(y);
+    bo.x_min_m = win.hinges.x_min_m;
+    bo.x_max_m = win.hinges.x_max_m;
+    a.band = analysis::band_from_strain(m.x1, m.y1, shear, bo);
+  }
 
   // ----- measured profiles -----
   if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv)) {
@@ -724,6 +733,33 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   sh.set("max_shear_strain", a.max_shear_strain);
   set_length(sh, "neighbour_cutoff", win.strain_cutoff_m, N);
   j.set("particles", std::move(sh));
+  {  // the band's thickness perpendicular to its centreline, from the shear strain (band.h)
+    Json bs = Json::object();
+    Json lv = Json::array();
+    std::vector<double> t;
+    for (const analysis::BandSlice& s : a.band.slices) {
+      Json e = Json::object();
+      set_length(e, "elevation", s.elevation_m, N);
+      set_length(e, "centre_x", s.centre_x_m, N);
+      set_length(e, "horizontal_width", s.width_m, N);
+      e.set("centreline_dip_deg", s.dip_deg);
+      set_length(e, "thickness", s.thickness_m, N);
+      e.set("peak_shear_strain", s.peak_strain);
+      e.set("background_shear_strain", s.background_strain);
+      if (s.not_measured.empty())
+        e.set("not_measured", Json());
+      else
+        e.set("not_measured", s.not_measured);
+      lv.push(std::move(e));
+      t.push_back(s.thickness_m * 1e3);
+    }
+    bs.set("levels", std::move(lv));
+    bs.set("band_thickness_mm", Json::array(t));
+    set_length(bs, "mean_band_thickness", a.band.mean_thickness_m, N);
+    set_length(bs, "mean_horizontal_width", a.band.mean_width_m, N);
+    bs.set("levels_measured", static_cast<long>(a.band.measured));
+    j.set("band_from_strain", std::move(bs));
+  }
   Json re = Json::object();
   if (!a.reaction_fy.empty()) {
     re.set("final_fx_N_per_m", a.reaction_fx.back());

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/band.h"
 #include "analysis/distortion_zone.h"
 #include "analysis/surface_metrics.h"
 #include "analysis/windows.h"
@@ -99,6 +100,7 @@ struct RunAnalysis {
   double slope_outcrop_throw_m = analysis::kNaN;  // first throw with a surface slope > 30 deg
   std::vector<analysis::LayerHinges> hinges;
   analysis::DistortionZone zone;
+  analysis::BandFromStrain band;      // the band's thickness from the shear strain (band.h)
   bool curves_over_footwall = false;  // near-surface dip below the fault dip
   double max_extension = analysis::kNaN, x_max_extension_m = analysis::kNaN;
   double max_shortening = analysis::kNaN, x_max_shortening_m = analysis::kNaN;

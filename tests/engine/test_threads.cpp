@@ -46,7 +46,7 @@ TEST(ThreadGovernor, StaysOnAllThreadsOfAQuietMachineAndProbesRarely) {
 TEST(ThreadGovernor, MovesToFewerThreadsWhenTheyAreFasterWithinAFewHundredSteps) {
   ThreadGovernor g(2);
   // a busy core: two threads wait for the descheduled one at every step
-  drive(g, 1300, [](int t) { return t == 2 ? 600.0 : 1000.0; });
+  drive(g, 450, [](int t) { return t == 2 ? 600.0 : 1000.0; });  // 300 on two, 150 on one
   EXPECT_EQ(g.threads(), 1);
   EXPECT_EQ(g.switches(), 1);
 }
