@@ -166,6 +166,8 @@ TEST(Determinism, SameHashForEveryThreadCountAndLaneSplit) {
     w.set_threads(c.threads);
     w.set_lane_shares(c.shares);
     w.set_kernel_kind(c.kind);
+    w.set_adaptive_threads(false);  // every lane count asked for (the governor would drop
+                                    // 3 and 4 threads on a 2-core machine; test_threads.cpp)
     w.step(kN);
     const std::vector<std::size_t> lanes = w.lane_sizes();
     ASSERT_EQ(lanes.size(), static_cast<std::size_t>(c.threads));
