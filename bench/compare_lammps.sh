@@ -47,7 +47,19 @@ for r in $(seq "$repeats"); do
   s2=$(best "$s2" "$a"); m2=$(best "$m2" "$m")
   pairs="$pairs $(python3 -c "print($a / $b1)")"
 done
+# the stages' overheads: the fault stage on the same bed (scarp bench --case fault), against
+# the bed case of the same sitting
+fault_rate() {  # threads
+  build/release/scarp bench --bed "$shared/bed30k.csv" --case fault --threads "$1" --json |
+    python3 -c "import json,sys; print(json.load(sys.stdin)['particle_steps_per_s'])"
+}
+f1=0; f2=0
+for r in $(seq "$repeats"); do
+  a=$(fault_rate 1); echo "run $r: scarp fault case 1 thread:  $a particle-steps/s"; f1=$(best "$f1" "$a")
+  a=$(fault_rate 2); echo "run $r: scarp fault case 2 threads: $a particle-steps/s"; f2=$(best "$f2" "$a")
+done
 echo "best of $repeats: lammps 1 rank $l1, 2 ranks $l2; scarp 1 thread $s1, 2 threads $s2 particle-steps/s"
+python3 -c "import sys; f1, f2, s1, s2 = map(float, sys.argv[1:]); print(f'fault case / bed case: {f1 / s1:.2f} at 1 thread, {f2 / s2:.2f} at 2 threads  (target >= 0.85)')" "$f1" "$f2" "$s1" "$s2"
 # the 2-thread/1-thread ratio of each run (its two timings a few seconds apart) and the median:
 # on a host whose cores change speed with the neighbours' load this pairs like with like
 python3 -c "import statistics, sys; r = list(map(float, sys.argv[1:])); print('scarp 2 threads / 1 thread, run by run: ' + ' '.join('%.2f' % x for x in r) + '  (median %.2f)' % statistics.median(r))" $pairs
