@@ -41,16 +41,17 @@ BandSlice measure_slab(Values x_m, Values y_m, Values shear, const BandOptions& 
                        double b) {
   BandSlice s;
   s.elevation_m = yc;
-  std::vector<std::size_t> in;
-  std::vector<double> xs(x_m.size(), kNaN);
+  struct Disk {
+    double x, shear;  // x along the centreline's slope
+  };
+  std::vector<Disk> in;
   double lo = kInf, hi = -kInf;
   for (std::size_t i = 0; i < x_m.size(); ++i)
     if (std::fabs(y_m[i] - yc) <= 0.5 * o.slab_m && std::isfinite(shear[i]) &&
         x_m[i] >= o.x_min_m && x_m[i] <= o.x_max_m) {
-      xs[i] = x_m[i] - b * (y_m[i] - yc);
-      in.push_back(i);
-      lo = std::min(lo, xs[i]);
-      hi = std::max(hi, xs[i]);
+      in.push_back({x_m[i] - b * (y_m[i] - yc), shear[i]});
+      lo = std::min(lo, in.back().x);
+      hi = std::max(hi, in.back().x);
     }
   s.disks = in.size();
   if (in.size() < o.min_disks) {
@@ -59,15 +60,15 @@ BandSlice measure_slab(Values x_m, Values y_m, Values shear, const BandOptions& 
   }
   // the profile: at points bin_m apart, the mean strain of the disks within smooth_m (a moving
   // average over a few disk diameters: grain-scale noise out, the band kept)
-  std::sort(in.begin(), in.end(), [&](std::size_t a, std::size_t c) { return xs[a] < xs[c]; });
+  std::sort(in.begin(), in.end(), [](const Disk& a, const Disk& c) { return a.x < c.x; });
   const auto nb = static_cast<std::size_t>(std::floor((hi - lo) / o.bin_m)) + 1;
   std::vector<double> xb(nb), p(nb, kNaN);
   std::size_t first = 0, last = 0;  // the window [first, last) of sorted disks
   double sum = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     xb[k] = lo + static_cast<double>(k) * o.bin_m;
-    while (last < in.size() && xs[in[last]] <= xb[k] + o.smooth_m) sum += shear[in[last++]];
-    while (first < last && xs[in[first]] < xb[k] - o.smooth_m) sum -= shear[in[first++]];
+    while (last < in.size() && in[last].x <= xb[k] + o.smooth_m) sum += in[last++].shear;
+    while (first < last && in[first].x < xb[k] - o.smooth_m) sum -= in[first++].shear;
     if (last > first) p[k] = sum / static_cast<double>(last - first);
   }
   std::size_t peak = 0;

@@ -55,7 +55,8 @@ SCARP_HD inline double locally_damped(double f, double v, double alpha) {
 }
 
 // Critical time step of one degree of freedom (mass or inertia m on summed stiffness k).
-SCARP_HD inline double critical_step(double m, double k) { return k > 0.0 ? std::sqrt(m / k) : INFINITY; }
+SCARP_HD inline double critical_step_squared(double m, double k) { return k > 0.0 ? m / k : INFINITY; }
+SCARP_HD inline double critical_step(double m, double k) { return std::sqrt(critical_step_squared(m, k)); }
 
 // Closest point on segment (ax,ay)-(bx,by) to point (px,py): writes it to (cx,cy).  A point
 // beyond an end maps to that endpoint, so a disk touching a segment's end contacts the endpoint.

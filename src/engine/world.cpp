@@ -635,10 +635,9 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   for (const std::uint32_t k : ln.in) touching(pi_[k], pj_[k]);
   for (std::size_t k = prow_[ln.b0]; k < prow_[ln.b1]; ++k) touching(pi_[k], pj_[k]);
   for (const std::uint32_t k : ln.cross) touching(ci_[k], cj_[k]);
-  // the smallest m / k (a square root is monotonic and correctly rounded, so the square root
-  // of the minimum is the minimum of law::critical_step's square roots, bit for bit)
+  // the smallest squared step (a square root is monotonic and correctly rounded, so the square
+  // root of the minimum is the minimum of law::critical_step, bit for bit)
   double q_min = std::numeric_limits<double>::infinity();
-  auto ratio = [](double m, double k) { return k > 0.0 ? m / k : std::numeric_limits<double>::infinity(); };
   for (std::size_t i = ln.b0; i < ln.b1; ++i) {
     if (inv_m_[i] == 0.0) continue;
     if (const std::size_t nw = wrow_[i + 1] - wrow_[i]; nw > 0) {
@@ -654,7 +653,8 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
       KT[i] = kn_[i];
       KR[i] = ks_[i];
     }
-    q_min = std::min(q_min, std::min(ratio(m_[i], KT[i]), ratio(1.0 / inv_i_[i], KR[i] * r_[i] * r_[i])));
+    q_min = std::min(q_min, std::min(law::critical_step_squared(m_[i], KT[i]),
+                                     law::critical_step_squared(1.0 / inv_i_[i], KR[i] * r_[i] * r_[i])));
   }
   return std::sqrt(q_min);  // = min over balls of law::critical_step
 }

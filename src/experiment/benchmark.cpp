@@ -26,6 +26,24 @@ namespace {
 
 BenchResult run_fault_benchmark(const BenchOptions& opt);
 
+// The shared bed (x_m, y_m, r_m), refused when empty.
+CsvTable read_bed(const std::string& path) {
+  CsvTable t = read_csv(path, {"x_m", "y_m", "r_m"});
+  if (t.rows.empty()) throw InputError(t.path + ": no disks (a header but no data rows)");
+  return t;
+}
+
+// Its disks into the world, of one material; a radius <= 0 is refused with its line.
+void add_bed(World& w, const CsvTable& t, const BallMaterial& mat) {
+  const std::size_t cx = t.column("x_m"), cy = t.column("y_m"), cr = t.column("r_m");
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const auto& row = t.rows[k];
+    if (!(row[cr] > 0))
+      throw InputError(t.path + ":" + std::to_string(t.line_of_row[k]) + ": radius must be > 0");
+    w.add_ball(row[cx], row[cy], row[cr], mat);
+  }
+}
+
 }  // namespace
 
 BenchResult run_benchmark(const BenchOptions& opt) {
@@ -34,8 +52,7 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   if (opt.steps <= 0) throw InputError("--steps must be > 0");
   if (!(opt.dt > 0)) throw InputError("--dt must be > 0");
   if (opt.threads < 1) throw InputError("--threads must be >= 1");
-  const CsvTable t = read_csv(opt.bed_csv, {"x_m", "y_m", "r_m"});
-  if (t.rows.empty()) throw InputError(t.path + ": no disks (a header but no data rows)");
+  const CsvTable t = read_bed(opt.bed_csv);
   World::Settings s;
   s.g_level = opt.g_level;
   s.fixed_dt = opt.dt;
@@ -48,13 +65,7 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   mat.ks = 2.0e7 / 3.0;    // contact Ks = Kn / 3
   mat.mu = 0.73;
   mat.alpha = 0.7;
-  const std::size_t cx = t.column("x_m"), cy = t.column("y_m"), cr = t.column("r_m");
-  for (std::size_t k = 0; k < t.rows.size(); ++k) {
-    const auto& row = t.rows[k];
-    if (!(row[cr] > 0))
-      throw InputError(t.path + ":" + std::to_string(t.line_of_row[k]) + ": radius must be > 0");
-    w.add_ball(row[cx], row[cy], row[cr], mat);
-  }
+  add_bed(w, t, mat);
   // Walls: floor y = 0 and sides x = +-0.5; wall kn = ball kn so the contact is 2e7 N/m in
   // series with 6e12 ~ the README's 2e7 (we use the 6e12 wall in series, as PFC does).
   Wall floor{-0.5, 0.0, 0.5, 0.0};
@@ -99,8 +110,7 @@ namespace {
 BenchResult run_fault_benchmark(const BenchOptions& opt) {
   if (!(opt.throw_m > 0)) throw InputError("--throw must be > 0");
   if (opt.threads < 1) throw InputError("--threads must be >= 1");
-  const CsvTable t = read_csv(opt.bed_csv, {"x_m", "y_m", "r_m"});
-  if (t.rows.empty()) throw InputError(t.path + ": no disks (a header but no data rows)");
+  const CsvTable t = read_bed(opt.bed_csv);
   // the study's defaults in the shared bed's box
   ExperimentConfig c;
   c.threads = opt.threads;
@@ -128,13 +138,7 @@ BenchResult run_fault_benchmark(const BenchOptions& opt) {
   mat.ks = law.kn0 / law.kn_over_ks;
   mat.mu = c.contact.friction;
   mat.alpha = c.contact.local_damping;
-  const std::size_t cx = t.column("x_m"), cy = t.column("y_m"), cr = t.column("r_m");
-  for (std::size_t k = 0; k < t.rows.size(); ++k) {
-    const auto& row = t.rows[k];
-    if (!(row[cr] > 0))
-      throw InputError(t.path + ":" + std::to_string(t.line_of_row[k]) + ": radius must be > 0");
-    w.add_ball(row[cx], row[cy], row[cr], mat);
-  }
+  add_bed(w, t, mat);
   apply_depth_stiffness(w, law);
   w.step(1);  // (a world saved before its first step has no lists, and load_state refuses it)
 

@@ -33,6 +33,24 @@ inline Wall wall(double ax, double ay, double bx, double by, double mu = 0.0, in
 
 inline double disk_mass(double density, double r) { return density * std::numbers::pi * r * r; }
 
+// A hexagonal pile of equal disks resting on a floor: cheap to build, quiet to step.
+inline World pile(int threads, int cols, int rows) {
+  World::Settings s;
+  s.g_level = 1.0;
+  s.threads = threads;
+  s.serial_below = 0;
+  World w(s);
+  const double r = 1e-3, width = 2.0 * r * (cols + 1);
+  w.add_wall(wall(0.0, 0.0, width, 0.0, 0.0));
+  w.add_wall(wall(width, 0.0, width, 1.0, 0.0));
+  w.add_wall(wall(0.0, 1.0, 0.0, 0.0, 0.0));
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      w.add_ball(r * (2.0 * i + 1.0 + (j % 2)), r * (1.0 + 1.7320508075688772 * j), r * 0.999,
+                 material(1e7, 0.5, 0.7));
+  return w;
+}
+
 // Least-squares slope of y against x.
 inline double slope(const std::vector<double>& x, const std::vector<double>& y) {
   const double n = static_cast<double>(x.size());

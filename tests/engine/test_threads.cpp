@@ -96,32 +96,10 @@ TEST(SpinSleepBarrier, EveryThreadSeesEveryWriteOfTheRoundBefore) {
   EXPECT_EQ(bad.load(), 0);
 }
 
-namespace {
-
-// A hexagonal pile of equal disks resting on a floor: cheap to build, quiet to step.
-World pile(int threads, int cols, int rows) {
-  World::Settings s;
-  s.g_level = 1.0;
-  s.threads = threads;
-  s.serial_below = 0;
-  World w(s);
-  const double r = 1e-3, width = 2.0 * r * (cols + 1);
-  w.add_wall(scarp::testing::wall(0.0, 0.0, width, 0.0, 0.0));
-  w.add_wall(scarp::testing::wall(width, 0.0, width, 1.0, 0.0));
-  w.add_wall(scarp::testing::wall(0.0, 1.0, 0.0, 0.0, 0.0));
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < cols; ++i)
-      w.add_ball(r * (2.0 * i + 1.0 + (j % 2)), r * (1.0 + 1.7320508075688772 * j), r * 0.999,
-                 scarp::testing::material(1e7, 0.5, 0.7));
-  return w;
-}
-
-}  // namespace
-
 TEST(ThreadGovernor, SwitchingThreadCountsMidRunChangesNoBit) {
-  World a = pile(1, 60, 40);
+  World a = scarp::testing::pile(1, 60, 40);
   a.step(3000);
-  World b = pile(2, 60, 40);
+  World b = scarp::testing::pile(2, 60, 40);
   ThreadGovernor::Options o;
   o.run_steps = 40;  // probe every few dozen steps: many switches of the lane count
   o.probe_steps = 15;

@@ -22,23 +22,6 @@ using namespace scarp;
 
 namespace {
 
-World pile(int threads, int cols, int rows) {
-  World::Settings s;
-  s.g_level = 1.0;
-  s.threads = threads;
-  s.serial_below = 0;
-  World w(s);
-  const double r = 1e-3, width = 2.0 * r * (cols + 1);
-  w.add_wall(scarp::testing::wall(0.0, 0.0, width, 0.0, 0.0));
-  w.add_wall(scarp::testing::wall(width, 0.0, width, 1.0, 0.0));
-  w.add_wall(scarp::testing::wall(0.0, 1.0, 0.0, 0.0, 0.0));
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < cols; ++i)
-      w.add_ball(r * (2.0 * i + 1.0 + (j % 2)), r * (1.0 + 1.7320508075688772 * j), r * 0.999,
-                 scarp::testing::material(1e7, 0.5, 0.7));
-  return w;
-}
-
 // Pins OpenMP thread t of a 2-thread team to CPU t (cpus = nullptr: back to `all`).
 void pin_team(const cpu_set_t* all) {
 #pragma omp parallel num_threads(2)
@@ -74,7 +57,7 @@ TEST(ThreadGovernor, ALoadedCoreGetsLessWorkOrIsDropped) {
     for (;;) k = static_cast<unsigned long>(k) + 1;  // (a volatile read, then a write)
   }
   pin_team(nullptr);
-  World w = pile(2, 100, 60);
+  World w = scarp::testing::pile(2, 100, 60);
   w.step(12000);
   pin_team(&mask);
   const std::vector<std::size_t> lanes = w.lane_sizes();
