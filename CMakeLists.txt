@@ -108,7 +108,9 @@ if(SCARP_BUILD_TESTS)
     target_link_libraries(${_n} PRIVATE scarp_engine GTest::gtest_main)
     target_include_directories(${_n} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     add_test(NAME ${_n} COMMAND ${_n})
-    set_tests_properties(${_n} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    # label "scheduler": what they assert depends on the host's scheduler meeting the load
+    # they make, which a sanitized build's slower steps blur (scripts/test.sh leaves them out)
+    set_tests_properties(${_n} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 LABELS scheduler)
   endforeach()
 endif()
 

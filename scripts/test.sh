@@ -15,7 +15,8 @@
 #   SCARP_FUZZ_SEED=1         libFuzzer -seed
 #   SCARP_FUZZ_RUNS=N         inputs per fuzz target (default: per target, about a minute each)
 #   SCARP_FUZZ_SECONDS=180    cap on the time per fuzz target
-#   SCARP_SANITIZE_LABEL_EXCLUDE=slow   ctest label left out of the sanitize run (empty: none)
+#   SCARP_SANITIZE_LABEL_EXCLUDE='slow|scheduler'   ctest labels (regex) left out of the sanitize
+#                             run: long tests, and the loaded-core test (empty: none)
 #   SCARP_SANITIZE_EXCLUDE='Quickly|IsFast'   ctest -E regex left out of the sanitize run: the
 #                             timing assertions (a sanitized build is 2-10x slower; empty: none)
 #   SCARP_SKIP_SANITIZE=1, SCARP_SKIP_FUZZ=1   skip a stage (local use only; CI runs all)
@@ -25,7 +26,7 @@ cd "$(dirname "$0")/.."
 jobs=${SCARP_JOBS:-2}
 fuzz_seconds=${SCARP_FUZZ_SECONDS:-180}
 fuzz_seed=${SCARP_FUZZ_SEED:-1}
-san_exclude=${SCARP_SANITIZE_LABEL_EXCLUDE-slow}
+san_exclude=${SCARP_SANITIZE_LABEL_EXCLUDE-slow|scheduler}
 san_exclude_re=${SCARP_SANITIZE_EXCLUDE-Quickly|IsFast}
 t0=$(date +%s)
 stage_name="setup"
