@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace scarp::analysis {
 
@@ -106,6 +108,71 @@ SampleStats sample_stats(std::span<const double> v) {
   s.ci95_low = s.mean - half;
   s.ci95_high = s.mean + half;
   return s;
+}
+
+SampleStats paired_difference(std::span<const double> a, std::span<const double> b) {
+  if (a.size() != b.size())
+    throw std::invalid_argument("paired_difference: " + std::to_string(a.size()) + " and " +
+                                std::to_string(b.size()) + " values");
+  std::vector<double> d;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) d.push_back(a[i] - b[i]);
+  return sample_stats(d);
+}
+
+Order order_of(const SampleStats& d, int expected_sign) {
+  if (!d.no_interval.empty() || !std::isfinite(d.ci95_low) || !std::isfinite(d.ci95_high))
+    return Order::not_judged;
+  const double lo = expected_sign >= 0 ? d.ci95_low : -d.ci95_high;
+  const double hi = expected_sign >= 0 ? d.ci95_high : -d.ci95_low;
+  if (lo > 0) return Order::expected;
+  if (hi < 0) return Order::opposite;
+  return Order::unresolved;
+}
+
+const char* order_name(Order o) {
+  switch (o) {
+    case Order::expected: return "expected";
+    case Order::opposite: return "opposite";
+    case Order::unresolved: return "unresolved";
+    case Order::not_judged: break;
+  }
+  return "not judged";
+}
+
+Order all_of(std::span<const Order> orders) {
+  bool all_expected = !orders.empty(), any_judged = false;
+  for (const Order o : orders) {
+    if (o == Order::opposite) return Order::opposite;
+    all_expected = all_expected && o == Order::expected;
+    any_judged = any_judged || o != Order::not_judged;
+  }
+  if (all_expected) return Order::expected;
+  return any_judged ? Order::unresolved : Order::not_judged;
+}
+
+Trend extreme_trend(std::span<const double> g, const std::vector<std::vector<double>>& by_g,
+                    bool at_lowest, int sign) {
+  if (g.size() < 2 || by_g.size() != g.size())
+    throw std::invalid_argument("extreme_trend: " + std::to_string(g.size()) + " g-levels and " +
+                                std::to_string(by_g.size()) + " series (two or more, one each)");
+  for (std::size_t k = 1; k < g.size(); ++k)
+    if (!(g[k] > g[k - 1])) throw std::invalid_argument("extreme_trend: g-levels not ascending");
+  const std::size_t e = at_lowest ? 0 : g.size() - 1;
+  Trend t;
+  std::vector<Order> orders;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    if (k == e) continue;
+    TrendDifference d;
+    d.extreme_g = g[e];
+    d.other_g = g[k];
+    d.difference = paired_difference(by_g[e], by_g[k]);
+    d.order = order_of(d.difference, sign);
+    orders.push_back(d.order);
+    t.differences.push_back(d);
+  }
+  t.order = all_of(orders);
+  return t;
 }
 
 }  // namespace scarp::analysis

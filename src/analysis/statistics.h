@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace scarp::analysis {
 
@@ -25,5 +26,39 @@ struct SampleStats {
   std::string no_interval;             // empty when the interval exists
 };
 SampleStats sample_stats(std::span<const double> values);
+
+// A paired comparison: the same seeds measured two ways (a bed faulted at two g-levels), the
+// statistics of the differences a[i] - b[i] over the pairs where both are finite.  Pairing
+// removes the bed-to-bed scatter that both share, so it resolves a smaller change than two
+// independent intervals would.  `a` and `b` have one length (std::invalid_argument if not).
+SampleStats paired_difference(std::span<const double> a, std::span<const double> b);
+
+// What a difference's 95 % interval says about an expected sign: the interval lies wholly on
+// the expected side, wholly on the other, straddles zero, or does not exist (n < 2).
+enum class Order { expected, opposite, unresolved, not_judged };
+Order order_of(const SampleStats& difference, int expected_sign);
+const char* order_name(Order o);  // "expected", "opposite", "unresolved", "not judged"
+
+// Several differences that must all have the expected sign (the band widest at 1 g: wider
+// than at 40 g and than at 80 g): `expected` when every one is, `opposite` when any is
+// resolved the other way, `not_judged` when none can be judged, else `unresolved`.
+Order all_of(std::span<const Order> orders);
+
+// "The extreme of a metric is at the lowest (or highest) g-level", judged on paired seeds:
+// by_g[k][i] is the metric of seed i at g_levels[k] (NaN where missing); each other level
+// gives the difference value(extreme) - value(other), expected to have `sign` (+1: the extreme
+// is the largest).  g_levels ascending, at least two, every by_g[k] one length
+// (std::invalid_argument otherwise).
+struct TrendDifference {
+  double extreme_g = 0, other_g = 0;
+  SampleStats difference;
+  Order order = Order::not_judged;
+};
+struct Trend {
+  std::vector<TrendDifference> differences;
+  Order order = Order::not_judged;  // all_of the differences' orders
+};
+Trend extreme_trend(std::span<const double> g_levels, const std::vector<std::vector<double>>& by_g,
+                    bool at_lowest, int sign);
 
 }  // namespace scarp::analysis

@@ -409,6 +409,11 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
     for (const RunAnalysis& a : S.runs)
       order += (order.empty() ? "" : ", ") + g_label(a.g_level) + " g: " +
                format_number(a.zone.mean_band_width_m * 1e3, 3) + " mm";
+    b.push_back("The orderings below are of one bed (seed " + std::to_string(c.specimen.seed) +
+                "), not a finding: on the full bed the seed-to-seed scatter of the band width is "
+                "as large as its change with g (docs/fidelity.md). A seed ensemble "
+                "(scarp sweep, examples/fidelity/baseline.toml) judges them with 95 % intervals "
+                "on paired differences.");
     b.push_back("The shear band is widest at the lowest g-level (1 g in the paper): " +
                 yesno(S.widest_band_at_lowest_g) + " (" + order + ").");
     b.push_back("The shear band is narrowest at the highest g-level (80 g in the paper): " +

@@ -636,23 +636,32 @@ std::string sweep_status(const SweepPlan& p) {
 
 namespace {
 
+// Where a metric is read: each fault run's analysis, each fault run's own summary, or the
+// bed's consolidation summary.
+enum class From { analysis, fault, bed };
 struct MetricDef {
   const char* family;
   const char* path;  // in the summary.json
   const char* unit;  // "" dimensionless
   const char* label;
-  bool per_g;        // from each fault run's analysis; else from consolidate/summary.json
+  From from;
+  bool per_g() const { return from != From::bed; }
 };
 constexpr MetricDef kMetrics[] = {
-    {"band_width", "distortion_zone.mean_band_width_mm", "mm", "mean shear-band width", true},
-    {"hinge_width", "distortion_zone.mean_width_mm", "mm", "hinge-to-hinge width", true},
-    {"zone_start_x", "surface.zone_start_x_mm", "mm", "deformation begins at x", true},
-    {"scarp_x", "surface.scarp_x_mm", "mm", "scarp position x", true},
-    {"max_slope", "surface.max_slope_deg", "deg", "maximum surface slope", true},
-    {"near_surface_dip", "distortion_zone.near_surface_dip_deg", "deg", "near-surface rupture dip", true},
-    {"outcrop_throw", "rupture_outcrop.throw_mm", "mm", "throw at which the rupture outcrops", true},
-    {"settlement_last", "settlement_last_mm", "mm", "settlement at the last g-level", false},
-    {"K0_last", "K0_last", "", "K0 at the last g-level", false},
+    {"band_width", "distortion_zone.mean_band_width_mm", "mm", "mean shear-band width", From::analysis},
+    {"hinge_width", "distortion_zone.mean_width_mm", "mm", "hinge-to-hinge width", From::analysis},
+    {"band_thickness", "band_from_strain.mean_band_thickness_mm", "mm",
+     "band thickness from the strain field", From::analysis},
+    {"band_strain_width", "band_from_strain.mean_horizontal_width_mm", "mm",
+     "horizontal band width from the strain field", From::analysis},
+    {"zone_start_x", "surface.zone_start_x_mm", "mm", "deformation begins at x", From::analysis},
+    {"scarp_x", "surface.scarp_x_mm", "mm", "scarp position x", From::analysis},
+    {"max_slope", "surface.max_slope_deg", "deg", "maximum surface slope", From::analysis},
+    {"near_surface_dip", "distortion_zone.near_surface_dip_deg", "deg", "near-surface rupture dip", From::analysis},
+    {"outcrop_throw", "rupture_outcrop.throw_mm", "mm", "throw at which the rupture outcrops", From::analysis},
+    {"kappa", "kappa_mid_depth", "", "dimensionless stiffness at mid-depth", From::fault},
+    {"settlement_last", "settlement_last_mm", "mm", "settlement at the last g-level", From::bed},
+    {"K0_last", "K0_last", "", "K0 at the last g-level", From::bed},
 };
 
 struct Metric {
@@ -664,7 +673,7 @@ struct Metric {
 
 std::string metric_name(const MetricDef& d, double g) {
   std::string n = d.family;
-  if (d.per_g) { n += "_"; n += g_label(g) + "g"; }
+  if (d.per_g()) { n += "_"; n += g_label(g) + "g"; }
   if (*d.unit) n += std::string("_") + d.unit;
   return n;
 }
@@ -675,11 +684,14 @@ std::vector<Metric> metrics_of(const SweepPlan& p) {
     for (double g : m.config.fault.g_levels) gs.insert(g);
   std::vector<Metric> out;
   for (const MetricDef& d : kMetrics) {
-    if (!d.per_g) {
-      out.push_back({metric_name(d, 0), &d, 0, "consolidate/summary.json"});
+    if (!d.per_g()) {
+      out.push_back({metric_name(d, 0), &d, 0, std::string(layout::kConsolidate) + "/summary.json"});
       continue;
     }
-    for (double g : gs) out.push_back({metric_name(d, g), &d, g, fault_dir_name(g) + "/" + layout::kRunAnalysis + "/summary.json"});
+    for (double g : gs)
+      out.push_back({metric_name(d, g), &d, g,
+                     fault_dir_name(g) + (d.from == From::analysis ? std::string("/") + layout::kRunAnalysis : std::string()) +
+                         "/summary.json"});
   }
   return out;
 }
@@ -738,7 +750,52 @@ struct GroupStats {
   std::vector<std::size_t> done;  // members with results
   std::map<std::string, analysis::SampleStats> stats;
   std::map<std::string, std::size_t> missing;
+  std::map<std::string, std::vector<double>> by_member;  // per done member, NaN when missing
 };
+
+// The paper's trends between g-levels (MODEL.md section 9), each judged on a metric family from
+// the seeds' paired differences: a seed's bed faulted at two g-levels is one pair, so the
+// bed-to-bed scatter that both runs share cancels.
+struct TrendDef {
+  const char* key;
+  const char* statement;
+  const char* family;
+  bool at_lowest;  // the extreme is at the lowest g-level (else at the highest)
+  int sign;        // +1: the extreme is the largest value, -1: the smallest
+};
+constexpr TrendDef kTrends[] = {
+    {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "band_width", true, +1},
+    {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "band_thickness", true, +1},
+    {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "band_width", false, -1},
+    {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "band_thickness", false, -1},
+    {"steepest_slope_at_lowest_g", "the surface slope is steepest at the lowest g-level", "max_slope", true, +1},
+};
+
+struct TrendResult {
+  const TrendDef* def;
+  const MetricDef* metric;
+  analysis::Trend trend;
+};
+
+// The trends of one group over the g-levels its metrics have.
+std::vector<TrendResult> group_trends(const std::vector<Metric>& metrics, const GroupStats& gs) {
+  std::vector<TrendResult> out;
+  for (const TrendDef& t : kTrends) {
+    std::vector<const Metric*> runs;  // this family's metrics, by g-level
+    for (const Metric& mt : metrics)
+      if (mt.def->family == std::string_view(t.family) && gs.by_member.count(mt.name)) runs.push_back(&mt);
+    if (runs.size() < 2) continue;
+    std::sort(runs.begin(), runs.end(), [](const Metric* a, const Metric* b) { return a->g < b->g; });
+    std::vector<double> g;
+    std::vector<std::vector<double>> by_g;
+    for (const Metric* m : runs) {
+      g.push_back(m->g);
+      by_g.push_back(gs.by_member.at(m->name));
+    }
+    out.push_back({&t, runs.front()->def, analysis::extreme_trend(g, by_g, t.at_lowest, t.sign)});
+  }
+  return out;
+}
 
 // Error-bar figure: one series per (g-level, other-axes combination) of `family` against
 // axis `a` (or against the g-level when a == npos).
@@ -768,7 +825,7 @@ void errorbar_figure(const SweepPlan& p, const std::vector<Metric>& metrics,
         const auto v = numeric(p.sweep.groups[g].values[a]);
         if (!v) return;
         x = *v;
-        if (d.per_g) label = (label.empty() ? "" : label + ", ") + g_label(mt.g) + " g";
+        if (d.per_g()) label = (label.empty() ? "" : label + ", ") + g_label(mt.g) + " g";
       }
       const auto it = gs[g].stats.find(mt.name);
       if (it == gs[g].stats.end() || it->second.n == 0) continue;
@@ -869,6 +926,7 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
         if (done) v = member_value(member_dir(p, m), mt, cache);
         if (v) values[mt.name].push_back(*v);
         else if (done) ++gs[g].missing[mt.name];
+        if (done) gs[g].by_member[mt.name].push_back(v ? *v : std::nan(""));
         mcsv += ",";
         mcsv += (v ? json_number(*v) : std::string());
       }
@@ -907,7 +965,7 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     d.set("label", mt.def->label);
     d.set("unit", mt.def->unit);
     d.set("source", mt.file + ": " + mt.def->path);
-    if (mt.def->per_g) d.set("g_level", mt.g);
+    if (mt.def->per_g()) d.set("g_level", mt.g);
     defs.set(mt.name, std::move(d));
   }
   j.set("metric_definitions", std::move(defs));
@@ -939,6 +997,29 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
       ms.set(mt.name, std::move(x));
     }
     e.set("metrics", std::move(ms));
+    Json tr = Json::object();
+    const std::vector<TrendResult> trends = group_trends(metrics, gs[g]);
+    tr.set("judged", !trends.empty());
+    for (const TrendResult& r : trends) {
+      Json one = Json::object();
+      one.set("order", analysis::order_name(r.trend.order));
+      Json diffs = Json::array();
+      for (const analysis::TrendDifference& d : r.trend.differences) {
+        Json x = Json::object();
+        x.set("extreme_g", d.extreme_g);
+        x.set("other_g", d.other_g);
+        const analysis::SampleStats& s = d.difference;
+        x.set("n", s.n);
+        x.set("mean", s.n ? Json(s.mean) : Json());
+        x.set("ci95_low", s.no_interval.empty() ? Json(s.ci95_low) : Json());
+        x.set("ci95_high", s.no_interval.empty() ? Json(s.ci95_high) : Json());
+        x.set("order", analysis::order_name(d.order));
+        diffs.push(std::move(x));
+      }
+      one.set("differences", std::move(diffs));
+      tr[r.def->key].set(r.def->family, std::move(one));
+    }
+    e.set("trends", std::move(tr));
     groups.push(std::move(e));
   }
   j.set("groups", std::move(groups));
@@ -1009,6 +1090,51 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     }
     rep.table(t);
   }
+  rep.section("Against the paper: the trends between g-levels, over the seeds");
+  rep.paragraph(
+      "The paper (centrifuge and PFC2D alike) finds the widest shear band and the steepest "
+      "surface slopes at 1 g and the narrowest band at 80 g. Each statement is judged here on "
+      "the seeds' paired differences: one seed's bed faulted at two g-levels is one pair, so the "
+      "bed-to-bed scatter both runs share cancels. Each row: the mean difference "
+      "value(extreme g) - value(other g) and its 95 % interval (Student t, n - 1); 'expected' "
+      "when the interval lies on the paper's side of zero, 'opposite' when it lies on the other, "
+      "'unresolved' when it contains zero, 'not judged' with fewer than two pairs. A statement "
+      "holds only when every difference it needs is 'expected'. The band is measured twice: "
+      "band_width, the paper's hinge method (horizontal, by layer), and band_thickness, "
+      "perpendicular to the band from the strain field.");
+  std::string tcsv = "group,statement,metric,extreme_g,other_g,n,mean_difference,ci95_low,ci95_high,order,statement_order\n";
+  for (std::size_t g = 0; g < p.sweep.groups.size(); ++g) {
+    const std::vector<TrendResult> trends = group_trends(metrics, gs[g]);
+    if (trends.empty()) {
+      rep.paragraph("Group " + std::to_string(g) + " (" + p.sweep.groups[g].label +
+                    "): fewer than two g-levels, no trend to judge.");
+      continue;
+    }
+    Table t;
+    t.caption = "Group " + std::to_string(g) + ": " + p.sweep.groups[g].label;
+    t.header = {"statement", "measured by", "difference", "n", "mean", "95 % low", "95 % high",
+                "order", "statement holds"};
+    for (const TrendResult& r : trends) {
+      for (const analysis::TrendDifference& td : r.trend.differences) {
+        const analysis::SampleStats& d = td.difference;
+        const auto cell = [](bool ok, double v) { return ok && std::isfinite(v) ? Cell(v) : Cell("–"); };
+        const bool ci = d.no_interval.empty();
+        t.add_row({r.def->statement, unit_label(*r.metric),
+                   g_label(td.extreme_g) + " g − " + g_label(td.other_g) + " g",
+                   static_cast<long>(d.n), cell(d.n > 0, d.mean), cell(ci, d.ci95_low),
+                   cell(ci, d.ci95_high), analysis::order_name(td.order),
+                   analysis::order_name(r.trend.order)});
+        const auto num = [](bool ok, double v) { return ok && std::isfinite(v) ? json_number(v) : std::string(); };
+        tcsv += std::to_string(g) + "," + r.def->key + "," + r.def->family + "," +
+                json_number(td.extreme_g) + "," + json_number(td.other_g) + "," +
+                std::to_string(d.n) + "," + num(d.n > 0, d.mean) + "," +
+                num(ci, d.ci95_low) + "," + num(ci, d.ci95_high) + "," +
+                analysis::order_name(td.order) + "," + analysis::order_name(r.trend.order) + "\n";
+      }
+    }
+    rep.table(t);
+  }
+  write_file_atomic(sdir + "/trends.csv", tcsv);
   rep.section("Figures");
   const bool draw = p.sweep.base.output.figures;
   std::vector<std::pair<std::string, std::string>> figs;  // stem, caption
@@ -1019,7 +1145,7 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
         errorbar_figure(p, metrics, gs, d, a, stem);
         if (fs::exists(stem + ".svg")) figs.emplace_back(stem, std::string(d.label) + " against " + p.sweep.axes[a].key);
       }
-      if (d.per_g) {
+      if (d.per_g()) {
         const std::string stem = sdir + "/figures/" + d.family + "_vs_g_level";
         errorbar_figure(p, metrics, gs, d, std::string::npos, stem);
         if (fs::exists(stem + ".svg")) figs.emplace_back(stem, std::string(d.label) + " by g-level");

@@ -63,3 +63,98 @@ TEST(Statistics, OneOrNoValueGivesNoInterval) {
   EXPECT_TRUE(std::isnan(e.mean));
   EXPECT_FALSE(e.no_interval.empty());
 }
+
+// Five beds whose bands are 10 mm wider at 1 g than at 80 g give or take 1 mm, while the beds
+// themselves scatter by 20 mm: the paired difference resolves the change that two independent
+// intervals cannot.
+TEST(Statistics, PairedDifferenceRemovesTheBedScatter) {
+  const std::vector<double> bed = {30, 50, 40, 70, 60};
+  const std::vector<double> noise = {1, -1, 0.5, -0.5, 0};
+  std::vector<double> at1, at80;
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    at1.push_back(bed[i] + 10 + noise[i]);
+    at80.push_back(bed[i]);
+  }
+  const SampleStats a = sample_stats(at1), b = sample_stats(at80);
+  EXPECT_LT(a.ci95_low, b.ci95_high);  // independent intervals overlap
+  const SampleStats d = paired_difference(at1, at80);
+  EXPECT_EQ(d.n, 5u);
+  EXPECT_NEAR(d.mean, 10.0, 1e-12);
+  // sd of the noise: sum of squares 2.5 over 4
+  EXPECT_NEAR(d.sd, std::sqrt(2.5 / 4.0), 1e-12);
+  EXPECT_NEAR(d.ci95_low, 10.0 - 2.7764451 * std::sqrt(2.5 / 4.0) / std::sqrt(5.0), 1e-6);
+  EXPECT_EQ(order_of(d, +1), Order::expected);
+  EXPECT_EQ(order_of(d, -1), Order::opposite);
+  EXPECT_STREQ(order_name(order_of(d, -1)), "opposite");
+}
+
+TEST(Statistics, PairsWithAMissingValueAreLeftOut) {
+  const double nan = std::nan("");
+  const std::vector<double> a = {5, nan, 7, 9}, b = {4, 3, nan, 6};
+  const SampleStats d = paired_difference(a, b);
+  EXPECT_EQ(d.n, 2u);  // (5 - 4) and (9 - 6)
+  EXPECT_DOUBLE_EQ(d.mean, 2.0);
+  EXPECT_THROW(paired_difference(a, std::vector<double>{1}), std::invalid_argument);
+}
+
+TEST(Statistics, AnIntervalAcrossZeroOrMissingIsNotAnOrder) {
+  const SampleStats straddles = sample_stats(std::vector<double>{-1, 2, 1, -2, 1});
+  EXPECT_EQ(order_of(straddles, +1), Order::unresolved);
+  EXPECT_EQ(order_of(straddles, -1), Order::unresolved);
+  const SampleStats one = sample_stats(std::vector<double>{3});
+  EXPECT_EQ(order_of(one, +1), Order::not_judged);
+  EXPECT_STREQ(order_name(Order::not_judged), "not judged");
+  const SampleStats below = sample_stats(std::vector<double>{-3, -4, -5});
+  EXPECT_EQ(order_of(below, +1), Order::opposite);
+  EXPECT_EQ(order_of(below, -1), Order::expected);
+}
+
+TEST(Statistics, SeveralDifferencesMustAllHaveTheExpectedSign) {
+  using O = Order;
+  EXPECT_EQ(all_of(std::vector<O>{O::expected, O::expected}), O::expected);
+  EXPECT_EQ(all_of(std::vector<O>{O::expected, O::unresolved}), O::unresolved);
+  EXPECT_EQ(all_of(std::vector<O>{O::expected, O::opposite}), O::opposite);
+  EXPECT_EQ(all_of(std::vector<O>{O::unresolved, O::opposite}), O::opposite);
+  EXPECT_EQ(all_of(std::vector<O>{O::not_judged, O::expected}), O::unresolved);
+  EXPECT_EQ(all_of(std::vector<O>{O::not_judged}), O::not_judged);
+  EXPECT_EQ(all_of(std::vector<O>{}), O::not_judged);
+}
+
+// Three g-levels, four seeds: bands 12 and 6 mm wider at 1 g than at 40 and 80 g in every
+// seed except for a constructed spread, so "widest at the lowest g" holds; "narrowest at the
+// highest g" fails on the 40 g - 80 g pair, which straddles zero.
+TEST(Statistics, AnExtremeTrendIsJudgedOnEveryOtherLevel) {
+  const std::vector<double> g = {1, 40, 80};
+  const std::vector<double> bed = {40, 60, 50, 70};
+  const std::vector<double> at40_minus_80 = {2, -2, 1, -1};
+  std::vector<std::vector<double>> by_g(3);
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    by_g[2].push_back(bed[i]);
+    by_g[1].push_back(bed[i] + at40_minus_80[i]);
+    by_g[0].push_back(bed[i] + 6 + (i % 2 ? 0.5 : -0.5));
+  }
+  const Trend widest = extreme_trend(g, by_g, true, +1);
+  ASSERT_EQ(widest.differences.size(), 2u);
+  EXPECT_EQ(widest.differences[0].extreme_g, 1);
+  EXPECT_EQ(widest.differences[0].other_g, 40);
+  EXPECT_EQ(widest.differences[1].other_g, 80);
+  EXPECT_NEAR(widest.differences[1].difference.mean, 6.0, 1e-12);
+  EXPECT_EQ(widest.differences[1].order, Order::expected);
+  EXPECT_EQ(widest.differences[0].order, Order::expected);  // 6 +- 0.5 - (+-2): still > 0
+  EXPECT_EQ(widest.order, Order::expected);
+
+  const Trend narrowest = extreme_trend(g, by_g, false, -1);
+  ASSERT_EQ(narrowest.differences.size(), 2u);
+  EXPECT_EQ(narrowest.differences[0].extreme_g, 80);
+  EXPECT_EQ(narrowest.differences[0].order, Order::expected);    // 80 g below 1 g
+  EXPECT_EQ(narrowest.differences[1].order, Order::unresolved);  // 80 g against 40 g
+  EXPECT_EQ(narrowest.order, Order::unresolved);
+
+  // the opposite ordering: every bed widest at 80 g
+  const std::vector<std::vector<double>> flipped = {by_g[2], by_g[1], by_g[0]};
+  EXPECT_EQ(extreme_trend(g, flipped, true, +1).order, Order::opposite);
+
+  EXPECT_THROW(extreme_trend(std::vector<double>{1}, {by_g[0]}, true, +1), std::invalid_argument);
+  EXPECT_THROW(extreme_trend(std::vector<double>{40, 1}, {by_g[0], by_g[1]}, true, +1),
+               std::invalid_argument);
+}

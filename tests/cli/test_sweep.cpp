@@ -91,6 +91,8 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
       {"zone_start_x_4g_mm", "fault-4g/analysis/summary.json:surface.zone_start_x_mm"},
       {"max_slope_4g_deg", "fault-4g/analysis/summary.json:surface.max_slope_deg"},
       {"near_surface_dip_4g_deg", "fault-4g/analysis/summary.json:distortion_zone.near_surface_dip_deg"},
+      {"band_thickness_4g_mm", "fault-4g/analysis/summary.json:band_from_strain.mean_band_thickness_mm"},
+      {"kappa_4g", "fault-4g/summary.json:kappa_mid_depth"},
       {"settlement_last_mm", "consolidate/summary.json:settlement_last_mm"}};
   for (std::size_t g = 0; g < 2; ++g) {
     const JsonValue& grp = groups[g];
@@ -120,6 +122,8 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
       EXPECT_NEAR(m->get("ci95_low")->number(), mean - half, 1e-9 * (1 + std::fabs(half))) << name;
       EXPECT_NEAR(m->get("ci95_high")->number(), mean + half, 1e-9 * (1 + std::fabs(half))) << name;
     }
+    // one g-level: no trend between g-levels to judge
+    EXPECT_FALSE(grp.get("trends")->get("judged")->boolean());
     // K0 of this tiny bed is null in the consolidation summary (no circle 20 mm deep): left
     // out and counted
     const JsonValue* k0 = grp.get("metrics")->get("K0_last");
@@ -136,6 +140,9 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
       << csv.substr(0, 200);
   EXPECT_NE(csv.find(",mean_band_width_4g_mm,"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "sweep/report.html"));
+  EXPECT_EQ(slurp(out / "sweep/trends.csv"),
+            "group,statement,metric,extreme_g,other_g,n,mean_difference,ci95_low,ci95_high,order,"
+            "statement_order\n");
   EXPECT_TRUE(fs::exists(out / "sweep/figures/band_width_vs_fault.dip_deg.svg"));
   EXPECT_TRUE(fs::exists(out / "sweep/figures/profiles_group0_4g.png"));
 
