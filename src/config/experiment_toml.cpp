@@ -18,6 +18,7 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+#include <fmt/format.h>
 
 #include "engine/errors.h"
 #include "io/measured_data.h"
@@ -147,9 +148,7 @@ std::string num(double v) {
 
 // A number for a message: 12 significant digits (0.9, not 0.8999999999999999).
 std::string approx(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
+  return fmt::format("{:.12g}", v);
 }
 
 // A TOML float literal that reads back as exactly v.
@@ -169,9 +168,7 @@ std::string quote(std::string_view s) {
       break;
     }
     if (ch < 0x20 || ch == 0x7f || ch == '\'' || ch == '\\') {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", ch);
-      out += buf;
+      out += fmt::format("\\x{:02x}", ch);
     } else {
       out += static_cast<char>(ch);
     }
@@ -190,9 +187,7 @@ std::string toml_string(std::string_view s) {
       case '\r': out += "\\r"; break;
       default:
         if (ch < 0x20 || ch == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-          out += buf;
+          out += fmt::format("\\u{:04x}", ch);
         } else {
           out += static_cast<char>(ch);
         }
@@ -827,9 +822,7 @@ std::string fnv1a_hex(const std::string& text) {
     h ^= ch;
     h *= 1099511628211ull;
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fmt::format("{:016x}", h);
 }
 }  // namespace
 

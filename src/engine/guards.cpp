@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
 
 #include "engine/errors.h"
 
@@ -10,9 +11,7 @@ namespace scarp {
 namespace {
 
 std::string g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  return fmt::format("{:.6g}", v);
 }
 
 [[noreturn]] void fail(const World& w, const std::string& stage, std::size_t i,

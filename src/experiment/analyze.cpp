@@ -850,10 +850,7 @@ StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) 
     for (int p = 0; p < n; ++p) {
       const RunAnalysis& a = s.runs[static_cast<std::size_t>(n - 1 - p)];
       plot::Axes& ax = fig.axes(p, 0);
-      char panel[64];
-      std::snprintf(panel, sizeof panel, "(%c) %s g", static_cast<char>('a' + p),
-                    g_label(a.g_level).c_str());
-      ax.title(panel);
+      ax.title(fmt::format("({}) {} g", static_cast<char>('a' + p), g_label(a.g_level)));
       ax.ylabel("dy (mm)").xlim(x0, x1);
       if (p == n - 1) ax.xlabel("x (mm)");
       const std::size_t K = a.profiles.dy_m.size();

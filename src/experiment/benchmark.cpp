@@ -14,6 +14,7 @@
 #include "engine/world.h"
 #include "experiment/container.h"
 #include "experiment/fault.h"
+#include "experiment/bed.h"
 #include "experiment/generate.h"
 #include "experiment/layout.h"
 #include "experiment/specimen.h"

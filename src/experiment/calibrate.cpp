@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <numbers>
 #include <sstream>
+#include <fmt/printf.h>
 
 #include "analysis/bulk.h"
 #include "analysis/calibration.h"
@@ -15,6 +16,7 @@
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/consolidate.h"
+#include "experiment/bed.h"
 #include "experiment/generate.h"
 #include "experiment/layout.h"
 #include "experiment/specimen.h"
@@ -29,9 +31,7 @@ namespace scarp {
 namespace {
 
 std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
+  return ::fmt::sprintf(f, v);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "engine/profile.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
+#include "experiment/bed.h"
 #include "experiment/generate.h"
 #include "experiment/layout.h"
 #include "experiment/outputs.h"
@@ -658,15 +659,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   w.set_profile(profiler.get());
   r.disks = static_cast<long>(w.size());
 
-  SettleOptions so;
-  so.ratio_target = c.specimen.settle_ratio;
-  so.max_steps = c.specimen.settle_max_steps;
-  so.stiffness = &law;
-  so.guards.x_min = left;
-  so.guards.x_max = right;
-  so.guards.y_min = 0.0;
-  so.guards.y_max = top;
-  so.guards.margin_m = 0.01;
+  SettleOptions so = settle_options(c.specimen, law, guard_box(left, right, 0.0, top));
 
   double level_t0 = wall_seconds() - p.level_seconds;
   auto save_now = [&](bool force) {
@@ -684,8 +677,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     const double g = cc.g_levels[k];
     const std::string lab = g_label(g);
     if (!p.started) {
-      w.set_g_level(g);
-      apply_depth_stiffness(w, law);
+      set_bed_g_level(w, g, law);
       p.started = true;
       p.level_start_step = w.step_count();
       level_t0 = wall_seconds();

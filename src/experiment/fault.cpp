@@ -21,7 +21,7 @@
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/container.h"
-#include "experiment/generate.h"
+#include "experiment/bed.h"
 #include "experiment/layout.h"
 #include "experiment/outputs.h"
 #include "experiment/specimen.h"
@@ -243,16 +243,6 @@ FaultProgress decode_progress(std::istream& in, const std::string& where) {
   throw bad();
 }
 
-// The g-levels to settle at on the way from the bed's g-level to N (the centrifuge's steps).
-std::vector<double> ramp_levels(const ExperimentConfig& c, double from, double to) {
-  std::vector<double> r;
-  if (to > from)
-    for (double g : c.consolidation.g_levels)
-      if (g > from + 1e-9 && g < to - 1e-9) r.push_back(g);
-  r.push_back(to);
-  return r;
-}
-
 double current_throw(const World& w, double uy) {
   double dx = 0, dy = 0;
   w.group_displacement(kBlockGroup, dx, dy);
@@ -339,9 +329,7 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
   j.set("simulated_time_s", r.simulated_time_s);
   j.set("wall_time_s", r.seconds);
   j.set("threads", c.threads);
-  char hash[32];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
-  j.set("state_hash", std::string(hash));
+  j.set("state_hash", fmt::format("{:016x}", r.state_hash));
   Json& pr = j["prototype"];
   pr.set("height_m", c.specimen.height_m * r.g_level);
   pr.set("final_throw_m", r.final_throw_m * r.g_level);
@@ -528,14 +516,10 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   r.check_every = check_every;
 
   const double slip = c.fault.throw_m / std::fabs(uy);
-  GuardLimits guards;
-  guards.x_min = c.specimen.box_left_m - slip;
-  guards.x_max = c.specimen.box_right_m + slip;
-  guards.y_min = -slip;
   double wall_top = 0;
   for (const Wall& wl : w.walls()) wall_top = std::max({wall_top, wl.ay, wl.by});
-  guards.y_max = wall_top + slip;
-  guards.margin_m = 0.01;
+  GuardLimits guards = guard_box(c.specimen.box_left_m - slip, c.specimen.box_right_m + slip,
+                                 -slip, wall_top + slip);
 
   auto payload_of = [&] {
     std::ostringstream out;
@@ -546,19 +530,12 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
 
   // ----- phase 1: the bed to N g -----
   if (p.phase == 1) {
-    const std::vector<double> levels = ramp_levels(c, p.from_g, N);
-    SettleOptions so;
-    so.ratio_target = c.specimen.settle_ratio;
-    so.max_steps = c.specimen.settle_max_steps;
+    const std::vector<double> levels = path_to_g(c.consolidation.g_levels, p.from_g, N);
+    SettleOptions so = settle_options(c.specimen, law, guards);
     so.check_every = check_every;
-    so.stiffness = &law;
-    so.guards = guards;
     for (; p.level < levels.size(); ++p.level) {
       const double g = levels[p.level];
-      if (w.settings().g_level != g) {
-        w.set_g_level(g);
-        apply_depth_stiffness(w, law);
-      }
+      if (w.settings().g_level != g) set_bed_g_level(w, g, law);
       so.stage = stage + ": settling at " + g_label(g) + " g";
       if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
       const SettleResult sr = settle(w, so, ctx, [&](long step) {
@@ -575,10 +552,8 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   // ----- phase 2: faulting -----
   if (!p.started) {
     // the start of faulting: save the bed at N g, choose the speed
-    if (w.settings().g_level != N) {  // a bed recorded at N g whose world says otherwise
-      w.set_g_level(N);
-      apply_depth_stiffness(w, law);
-    }
+    if (w.settings().g_level != N)  // a bed recorded at N g whose world says otherwise
+      set_bed_g_level(w, N, law);
     save_specimen(ctx.dir + "/" + layout::kInitialSpecimen, w,
                   fault_specimen_info(c, stage + "-initial", fp, N, w));
     write_markers(ctx.dir + "/" + layout::markers_name(0.0), w, w);

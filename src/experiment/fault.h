@@ -40,7 +40,6 @@
 
 #include "analysis/surface.h"
 #include "config/experiment.h"
-#include "experiment/consolidate.h"
 #include "experiment/layout.h"
 #include "experiment/stage.h"
 

@@ -12,6 +12,7 @@
 #include "engine/errors.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
+#include "experiment/bed.h"
 #include "experiment/container.h"
 #include "experiment/layout.h"
 #include "experiment/outputs.h"
@@ -19,18 +20,6 @@
 #include "io/progress.h"
 
 namespace scarp {
-
-DepthStiffness depth_stiffness_from(const ContactConfig& c) {
-  DepthStiffness d;
-  d.kn0 = c.kn0_N_m;
-  d.exponent = c.stiffness_exponent;
-  d.kn_over_ks = c.kn_over_ks;
-  d.reference_depth = c.reference_depth_m;
-  d.depth_floor = c.depth_floor_m;
-  d.column_width = c.surface_bin_m;
-  d.stress_dependent = c.stress_dependent;
-  return d;
-}
 
 std::vector<long> counts_for(long n, const std::vector<double>& fractions) {
   std::vector<long> c(fractions.size());
@@ -175,15 +164,8 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
       return o.str();
     }, w.step_count());
   };
-  SettleOptions so;
-  so.ratio_target = sp.settle_ratio;
-  so.max_steps = sp.settle_max_steps;
-  so.stiffness = &law;
-  so.guards.x_min = sp.box_left_m;
-  so.guards.x_max = sp.box_right_m;
-  so.guards.y_min = 0.0;
-  so.guards.y_max = stack_top * 1.2 + 0.05;
-  so.guards.margin_m = 0.01;
+  SettleOptions so =
+      settle_options(sp, law, guard_box(sp.box_left_m, sp.box_right_m, 0.0, stack_top * 1.2 + 0.05));
   long steps = 0;
   if (phase == 1) {
     so.stage = "generate: settling the deposited layers";

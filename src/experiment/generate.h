@@ -12,6 +12,7 @@
 
 #include "config/experiment.h"
 #include "engine/stiffness.h"
+#include "experiment/bed.h"  // depth_stiffness_from, for the stages that include this
 #include "experiment/stage.h"
 
 namespace scarp {
@@ -28,9 +29,6 @@ struct GenerateResult {
 };
 
 GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx);
-
-// Eq. 13 as configured.
-DepthStiffness depth_stiffness_from(const ContactConfig& c);
 
 // Tags marker layers: disks whose centre lies within +-thickness/2 of k * spacing get tag k
 // (k = 1, 2, ...); the top marker is lowered to stay inside the bed (surface - thickness/2).

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <system_error>
+#include <fmt/format.h>
 
 #include "io/atomic_file.h"
 
@@ -60,9 +61,7 @@ std::string printable(std::string_view s) {
 }
 
 std::string hex32(std::uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%08x", v);
-  return buf;
+  return fmt::format("{:08x}", v);
 }
 
 [[noreturn]] void refuse(const std::string& name, const std::string& why) {

@@ -6,15 +6,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fmt/format.h>
+#include <fmt/printf.h>
 
 namespace scarp {
 
 namespace {
 
 std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
+  return ::fmt::sprintf(f, v);
 }
 
 std::string rate_text(double r) {
@@ -47,14 +47,9 @@ std::string Progress::format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   if (s >= 100 * 3600.0) return ">99h";
   const long t = std::lround(s);
-  char buf[32];
-  if (t < 60)
-    std::snprintf(buf, sizeof buf, "%lds", t);
-  else if (t < 3600)
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t % 3600) / 60);
-  return buf;
+  if (t < 60) return fmt::format("{}s", t);
+  if (t < 3600) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60);
 }
 
 void Progress::begin(const std::string& stage, long step, double fraction) {

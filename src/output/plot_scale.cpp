@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <span>
+#include <fmt/format.h>
 
 #include "output/strcat.h"
 
@@ -51,9 +52,7 @@ std::string superscript(int k) {
 }
 
 std::string plain_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return unicode_minus(buf);
+  return unicode_minus(fmt::format("{:.10g}", v));
 }
 
 double fwd(Scale s, double v) {
@@ -111,9 +110,7 @@ Color Color::hex(std::uint32_t v, double alpha) {
 }
 
 std::string Color::css() const {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", to8(r), to8(g), to8(b));
-  return buf;
+  return fmt::format("#{:02x}{:02x}{:02x}", to8(r), to8(g), to8(b));
 }
 
 Color cycle_color(std::size_t i) {
@@ -299,9 +296,7 @@ std::string tick_label(double v, double step) {
   if (!(step > 0) || !std::isfinite(step)) return plain_number(v);
   v = clean(v, step);
   const int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 15), v);
-  std::string s = buf;
+  std::string s = fmt::format("{:.{}f}", v, std::min(decimals, 15));
   if (s.find_first_not_of("-0.") == std::string::npos)
     s = decimals > 0 ? "0." + std::string(static_cast<std::size_t>(decimals), '0') : "0";
   return unicode_minus(s);

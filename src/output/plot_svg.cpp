@@ -1,6 +1,7 @@
 #include "output/plot_svg.h"
 
 #include <cstdio>
+#include <fmt/format.h>
 
 #include "engine/errors.h"
 #include "output/markup.h"
@@ -10,9 +11,7 @@ namespace scarp::plot::impl {
 namespace {
 
 std::string fixed2(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
+  return fmt::format("{:.2f}", v);
 }
 
 }  // namespace

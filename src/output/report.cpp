@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <fmt/format.h>
 
 #include "io/atomic_file.h"
 #include "output/base64.h"
@@ -15,14 +16,12 @@ namespace scarp {
 std::string format_number(double v, int significant) {
   if (!std::isfinite(v)) return "\u2014";
   significant = std::clamp(significant, 1, 17);
-  char buf[64];
   const double a = std::fabs(v);
   if (v == 0) return "0";
   if (a >= 1e-4 && a < 1e7) {
     const int mag = static_cast<int>(std::floor(std::log10(a)));
     const int decimals = std::max(0, significant - 1 - mag);
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    std::string s = buf;
+    std::string s = fmt::format("{:.{}f}", v, decimals);
     if (s.find('.') != std::string::npos) {
       // Drop trailing zeros beyond the significant digits already printed, keep the point
       // only if digits follow it.
@@ -32,8 +31,7 @@ std::string format_number(double v, int significant) {
     if (s == "-0") s = "0";
     return s;
   }
-  std::snprintf(buf, sizeof buf, "%.*e", significant - 1, v);
-  std::string s = buf;
+  std::string s = fmt::format("{:.{}e}", v, significant - 1);
   // 1.500e-07 -> 1.5e-07 -> 1.5e-7
   const std::size_t e = s.find('e');
   std::string mant = s.substr(0, e), ex = s.substr(e + 1);
