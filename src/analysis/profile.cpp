@@ -1,6 +1,7 @@
 #include "analysis/profile.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace scarp::analysis {
@@ -83,6 +84,22 @@ double interpolate(Values x_m, Values y, double xq_m) {
   if (x_m[hi] == x_m[lo]) return y[lo];
   const double t = (xq_m - x_m[lo]) / (x_m[hi] - x_m[lo]);
   return y[lo] + t * (y[hi] - y[lo]);
+}
+
+ProfileMisfit profile_misfit(Values xa, Values ya, Values xb, Values yb) {
+  if (xa.size() != ya.size()) throw std::invalid_argument("profile_misfit: size mismatch");
+  ProfileMisfit m;
+  double s2 = 0;
+  for (std::size_t i = 0; i < xa.size(); ++i) {
+    const double v = interpolate(xb, yb, xa[i]);
+    if (!std::isfinite(v) || !std::isfinite(ya[i])) continue;
+    const double e = ya[i] - v;
+    s2 += e * e;
+    m.max_abs_m = std::max(m.max_abs_m, std::fabs(e));
+    ++m.points;
+  }
+  if (m.points) m.rms_m = std::sqrt(s2 / static_cast<double>(m.points));
+  return m;
 }
 
 double median(Values v) {

@@ -54,6 +54,17 @@ std::vector<double> difference(Values a, Values b);
 // spans them).  NaN outside [first valid x, last valid x].
 double interpolate(Values x_m, Values y, double xq_m);
 
+// How far profile a lies from profile b: b interpolated (linearly, `interpolate`) at each of
+// a's samples, over the samples where a and the interpolated b are both finite (b's range);
+// the RMS and the largest absolute difference, NaN and 0 with no such sample.  A run against
+// a run at another speed, or a simulated profile against a measured one.
+struct ProfileMisfit {
+  double rms_m = kNaN;
+  double max_abs_m = 0;
+  std::size_t points = 0;
+};
+ProfileMisfit profile_misfit(Values xa_m, Values ya_m, Values xb_m, Values yb_m);
+
 // Median of the finite values (mean of the two middle ones for an even count); NaN if none.
 double median(Values v);
 // Mean of the finite values; NaN if none.

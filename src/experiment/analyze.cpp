@@ -77,16 +77,10 @@ std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const Profi
       d.throw_m = a.target_m[k];
       const std::vector<double> ya = h > 0 ? analysis::smooth(a.x_m, a.dy_m[k], a.x_m, h) : a.dy_m[k];
       const std::vector<double> yb = h > 0 ? analysis::smooth(b.x_m, b.dy_m[q], b.x_m, h) : b.dy_m[q];
-      double s2 = 0;
-      for (std::size_t i = 0; i < a.x_m.size(); ++i) {
-        const double v = analysis::interpolate(b.x_m, yb, a.x_m[i]);
-        if (!std::isfinite(v) || !std::isfinite(ya[i])) continue;
-        const double e = ya[i] - v;
-        s2 += e * e;
-        d.max_abs_m = std::max(d.max_abs_m, std::fabs(e));
-        ++d.points;
-      }
-      d.rms_m = d.points ? std::sqrt(s2 / static_cast<double>(d.points)) : kNaN;
+      const analysis::ProfileMisfit m = analysis::profile_misfit(a.x_m, ya, b.x_m, yb);
+      d.rms_m = m.rms_m;
+      d.max_abs_m = m.max_abs_m;
+      d.points = m.points;
       d.within = d.points > 0 && d.rms_m <= kSpeedTolerance * d.throw_m;
       out.push_back(d);
       break;
@@ -642,16 +636,12 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
         if (std::fabs(a.profiles.target_m[k] - mp.throw_m) > 1e-4) continue;
         MeasuredComparison mc;
         mc.throw_m = mp.throw_m;
-        double s2 = 0;
-        for (std::size_t i = 0; i < mp.x_m.size(); ++i) {
-          const double sim = analysis::interpolate(a.profiles.x_m, a.profiles.dy_m[k], mp.x_m[i]);
-          if (!std::isfinite(sim)) continue;
-          const double d = sim - mp.dy_m[i];
-          s2 += d * d;
-          mc.max_abs_m = std::max(mc.max_abs_m, std::fabs(d));
-          ++mc.points;
-        }
-        mc.rms_m = mc.points ? std::sqrt(s2 / static_cast<double>(mc.points)) : kNaN;
+        // the simulated profile at the measured x (measured values are finite: checked at load)
+        const analysis::ProfileMisfit fit =
+            analysis::profile_misfit(mp.x_m, mp.dy_m, a.profiles.x_m, a.profiles.dy_m[k]);
+        mc.rms_m = fit.rms_m;
+        mc.max_abs_m = fit.max_abs_m;
+        mc.points = fit.points;
         a.measured.push_back(mc);
         break;
       }

@@ -61,3 +61,20 @@ TEST(Profile, LineFitAndRisingAngle) {
   EXPECT_NEAR(rising_angle_deg(0.0), 90.0, 1e-12);
   EXPECT_NEAR(rising_angle_deg(-1.0), 135.0, 1e-12);
 }
+
+// b is the line y = x on [0, 10]; a lies 1 above it at x = 1, 3 below it at x = 5, has a NaN
+// at x = 7 and a sample at x = 12 beyond b's range: two samples count, RMS sqrt((1 + 9) / 2).
+TEST(Profile, MisfitInterpolatesBOntoAAndSkipsWhatIsMissing) {
+  const std::vector<double> xb = {0, 10}, yb = {0, 10};
+  const std::vector<double> xa = {1, 5, 7, 12};
+  const std::vector<double> ya = {2, 2, std::nan(""), 12};
+  const ProfileMisfit m = profile_misfit(xa, ya, xb, yb);
+  EXPECT_EQ(m.points, 2u);
+  EXPECT_DOUBLE_EQ(m.rms_m, std::sqrt(5.0));
+  EXPECT_DOUBLE_EQ(m.max_abs_m, 3.0);
+  // nothing in common: no RMS, not a zero
+  const ProfileMisfit none = profile_misfit(std::vector<double>{20}, std::vector<double>{1}, xb, yb);
+  EXPECT_EQ(none.points, 0u);
+  EXPECT_TRUE(std::isnan(none.rms_m));
+  EXPECT_THROW(profile_misfit(xa, yb, xb, yb), std::invalid_argument);
+}

@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Paired differences between two sweeps' members, matched by seed (docs/fidelity.md).
+
+    paired.py A/sweep/members.csv METRIC_A B/sweep/members.csv METRIC_B [--sign +1|-1]
+
+prints, for the seeds finished in both, the mean of METRIC_A(seed) - METRIC_B(seed), its
+sample standard deviation and its 95 % interval (Student t, n - 1 degrees of freedom), and
+what the interval says about the expected sign: 'expected', 'opposite', 'unresolved' (it
+contains zero) or 'not judged' (fewer than two pairs) -- the rule of scarp's own sweep report
+(src/analysis/statistics.h), for comparisons across two sweeps, which that report does not make.
+"""
+import csv
+import math
+import sys
+
+# t(0.975, dof), dof = 1..30 (standard tables; scarp computes them, this script only looks up)
+T975 = [12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281,
+        2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860,
+        2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423]
+
+
+def column(path, metric):
+    out = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if metric not in row:
+                sys.exit(f"{path}: no column {metric!r}")
+            if row["status"] == "done" and row[metric] != "":
+                out[row["seed"]] = float(row[metric])
+    return out
+
+
+def main(argv):
+    sign = +1
+    if "--sign" in argv:
+        k = argv.index("--sign")
+        sign = int(argv[k + 1])
+        del argv[k:k + 2]
+    if len(argv) != 5:
+        sys.exit(__doc__)
+    a, b = column(argv[1], argv[2]), column(argv[3], argv[4])
+    seeds = sorted(set(a) & set(b))
+    d = [a[s] - b[s] for s in seeds]
+    n = len(d)
+    print(f"{argv[2]} - {argv[4]} over {n} seeds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(seeds, d)))
+    if n < 2:
+        print("not judged (fewer than two pairs)")
+        return
+    if n - 1 > len(T975):
+        sys.exit("more than 31 pairs: extend the t table")
+    mean = sum(d) / n
+    sd = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1))
+    half = T975[n - 2] * sd / math.sqrt(n)
+    lo, hi = mean - half, mean + half
+    if sign * lo > 0 and sign * hi > 0:
+        order = "expected"
+    elif sign * lo < 0 and sign * hi < 0:
+        order = "opposite"
+    else:
+        order = "unresolved"
+    print(f"mean {mean:.4g}, sd {sd:.4g}, 95 % interval [{lo:.4g}, {hi:.4g}]: {order} (expected sign {sign:+d})")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
