@@ -234,4 +234,16 @@ std::vector<ModulusPoint> tangent_moduli(Values sigma_kPa, Values eps_v) {
   return out;
 }
 
+LevelModuli level_moduli(const LevelState& first, const LevelState& prev, const LevelState& now,
+                         double H) {
+  const double ds = now.sigma_mid_kPa - prev.sigma_mid_kPa;
+  LevelModuli m;
+  m.sigma_kPa = 0.5 * (now.sigma_mid_kPa + prev.sigma_mid_kPa);
+  m.M_kPa = ds / ((now.settlement_m - prev.settlement_m) / H);
+  m.M_eq2_kPa = ds / ((now.measured_m - prev.measured_m) / H);
+  m.M_marker_kPa = ds / ((now.settlement_marker_m - prev.settlement_marker_m) / H);
+  m.M_secant_kPa = (now.sigma_mid_kPa - first.sigma_mid_kPa) / (now.settlement_m / H);
+  return m;
+}
+
 }  // namespace scarp::analysis

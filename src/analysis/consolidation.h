@@ -60,6 +60,26 @@ struct Eq2Fit {
 Eq2Fit fit_eq2(Values g_levels, Values settlement_m, double gamma_kN_m3, double H_m,
                double reference_g = 1.0, double m_min = 0.0, double m_max = 0.95);
 
+// Constrained moduli from one consolidation level to the next (Eq. 1, M = d sigma / d eps with
+// eps = settlement / H): the tangent modulus between the previous level and this one, from
+// the surface's settlement, from Eq. 2's and from the top marker's, at the mid-point stress,
+// and the secant modulus from the first level.  Settlements relative to the first level.
+struct LevelState {
+  double sigma_mid_kPa = 0;        // overburden at mid-depth
+  double settlement_m = 0;         // the surface's
+  double measured_m = 0;           // Eq. 2's
+  double settlement_marker_m = 0;  // the top marker layer's
+};
+struct LevelModuli {
+  double sigma_kPa;   // (sigma_prev + sigma) / 2: where the tangent moduli apply
+  double M_kPa;       // surface settlement
+  double M_eq2_kPa;   // Eq. 2
+  double M_marker_kPa;
+  double M_secant_kPa;
+};
+LevelModuli level_moduli(const LevelState& first, const LevelState& prev, const LevelState& now,
+                         double H_m);
+
 // Fit of M = B sigma^m to (sigma, M) pairs by least squares on log M = log B + m log sigma
 // (positive values only).
 struct PowerLawFit {

@@ -718,14 +718,17 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     L.sigma_mid_kPa = analysis::overburden_kPa(G, g, 0.5 * H);
     L.M_kPa = L.M_sigma_kPa = L.M_eq2_kPa = L.M_secant_kPa = L.M_marker_kPa = kNaN;
     if (!p.records.empty()) {
-      const LevelResult& prev = p.records.back();
-      const LevelResult& first = p.records.front();
-      const double ds = L.sigma_mid_kPa - prev.sigma_mid_kPa;
-      L.M_sigma_kPa = 0.5 * (L.sigma_mid_kPa + prev.sigma_mid_kPa);
-      L.M_kPa = ds / ((L.settlement_m - prev.settlement_m) / H);
-      L.M_eq2_kPa = ds / ((L.measured_m - prev.measured_m) / H);
-      L.M_marker_kPa = ds / ((L.settlement_marker_m - prev.settlement_marker_m) / H);
-      L.M_secant_kPa = (L.sigma_mid_kPa - first.sigma_mid_kPa) / (L.settlement_m / H);
+      const auto state = [](const LevelResult& x) {
+        return analysis::LevelState{x.sigma_mid_kPa, x.settlement_m, x.measured_m,
+                                    x.settlement_marker_m};
+      };
+      const analysis::LevelModuli mod =
+          analysis::level_moduli(state(p.records.front()), state(p.records.back()), state(L), H);
+      L.M_sigma_kPa = mod.sigma_kPa;
+      L.M_kPa = mod.M_kPa;
+      L.M_eq2_kPa = mod.M_eq2_kPa;
+      L.M_marker_kPa = mod.M_marker_kPa;
+      L.M_secant_kPa = mod.M_secant_kPa;
     }
     L.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
     L.solid_fraction = bm.solid_fraction;

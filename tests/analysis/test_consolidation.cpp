@@ -129,3 +129,16 @@ TEST(Consolidation, SlabModuliOfALinearBed) {
   std::vector<double> bad = {0.1, 0.05};
   EXPECT_THROW(slab_moduli(bad, bad, kH, kH, kGamma, 40), std::invalid_argument);
 }
+
+// H = 0.2 m; from 10 to 20 kPa the surface settles 1 mm more (M = 10 / (0.001 / 0.2) = 2000
+// kPa), Eq. 2 0.5 mm (4000), the marker 2 mm (1000); from the first level (5 kPa, settlement
+// 0 by definition) the surface's 3 mm give a secant 15 / 0.015 = 1000 kPa.
+TEST(Consolidation, LevelModuliAreEquationOneBetweenLevels) {
+  const LevelState first{5, 0, 0, 0}, prev{10, 0.002, 0.001, 0.001}, now{20, 0.003, 0.0015, 0.003};
+  const LevelModuli m = level_moduli(first, prev, now, 0.2);
+  EXPECT_DOUBLE_EQ(m.sigma_kPa, 15);
+  EXPECT_NEAR(m.M_kPa, 2000, 1e-9);
+  EXPECT_NEAR(m.M_eq2_kPa, 4000, 1e-9);
+  EXPECT_NEAR(m.M_marker_kPa, 1000, 1e-9);
+  EXPECT_NEAR(m.M_secant_kPa, 1000, 1e-9);
+}
