@@ -159,10 +159,43 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
 TEST(SweepCli, KilledSweepResumesToTheSameSummary) {
   TempDir t("sweep_kill");
   write(t.path / "tiny.toml", tiny_experiment());
-  write(t.path / "sweep.toml", "base = \"tiny.toml\"\nseeds = 2\n[vary]\n\"fault.dip_deg\" = [50]\n");
+  // faulted at 1 and 4 g: the trends between g-levels are judged on the two seeds
+  write(t.path / "sweep.toml",
+        "base = \"tiny.toml\"\nseeds = 2\n[vary]\n\"fault.g_levels\" = [[1, 4]]\n");
   const std::string sweep = (t.path / "sweep.toml").string();
   const CliRun ref = run_scarp(t.path, "sweep '" + sweep + "' --out '" + (t.path / "ref").string() + "' --jobs 2 --quiet");
   ASSERT_EQ(ref.status, 0) << ref.err;
+  {  // the trends, by hand: the paired difference band(1 g) - band(4 g) over the two seeds
+    const JsonValue j = read_json((t.path / "ref/sweep/summary.json").string());
+    const JsonValue& tr = *j.get("groups")->items()[0].get("trends");
+    EXPECT_TRUE(tr.get("judged")->boolean());
+    const JsonValue* w = tr.get("widest_band_at_lowest_g");
+    ASSERT_NE(w, nullptr);
+    const JsonValue& d = w->get("band_width")->get("differences")->items().at(0);
+    EXPECT_EQ(d.get("extreme_g")->number(), 1);
+    EXPECT_EQ(d.get("other_g")->number(), 4);
+    std::vector<double> diff;
+    for (const char* seed : {"20100817", "20100818"}) {
+      const fs::path m = t.path / "ref/members" / (std::string("g_levels=-1-4-_seed=") + seed);
+      const double a = member_metric(m, "fault-1g/analysis/summary.json", "distortion_zone.mean_band_width_mm");
+      const double b = member_metric(m, "fault-4g/analysis/summary.json", "distortion_zone.mean_band_width_mm");
+      if (std::isfinite(a) && std::isfinite(b)) diff.push_back(a - b);
+    }
+    EXPECT_EQ(d.get("n")->number(), static_cast<double>(diff.size()));
+    if (diff.size() == 2) {
+      const double mean = (diff[0] + diff[1]) / 2;
+      const double half = 12.7062047361747 * std::fabs(diff[0] - diff[1]) / std::sqrt(2.0) / std::sqrt(2.0);
+      EXPECT_NEAR(d.get("mean")->number(), mean, 1e-12 * (1 + std::fabs(mean)));
+      EXPECT_NEAR(d.get("ci95_low")->number(), mean - half, 1e-9 * (1 + half));
+      const bool above = mean - half > 0, below = mean + half < 0;
+      EXPECT_EQ(d.get("order")->string(), above ? "expected" : below ? "opposite" : "unresolved");
+    } else {
+      EXPECT_EQ(d.get("order")->string(), "not judged");
+    }
+    const std::string csv = slurp(t.path / "ref/sweep/trends.csv");
+    EXPECT_NE(csv.find("\n0,widest_band_at_lowest_g,band_width,1,4,"), std::string::npos) << csv;
+    EXPECT_NE(csv.find("\n0,steepest_slope_at_lowest_g,max_slope,1,4,"), std::string::npos) << csv;
+  }
 
   // the same sweep killed (SIGKILL) once its first member has started, then run again
   const fs::path out = t.path / "killed";
@@ -174,7 +207,7 @@ TEST(SweepCli, KilledSweepResumesToTheSameSummary) {
   argv.push_back(nullptr);
   pid_t pid = -1;
   ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
-  const fs::path first = out / "members/dip_deg=50_seed=20100817/member.log";
+  const fs::path first = out / "members/g_levels=-1-4-_seed=20100817/member.log";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   bool killed = false;
   while (std::chrono::steady_clock::now() < deadline) {
@@ -191,7 +224,7 @@ TEST(SweepCli, KilledSweepResumesToTheSameSummary) {
   ASSERT_TRUE(killed) << "the sweep ended before its first member started";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // its runs got SIGTERM
   EXPECT_FALSE(fs::exists(out / "sweep/summary.json"));
-  EXPECT_FALSE(fs::exists(out / "members/dip_deg=50_seed=20100818/sweep.done"));
+  EXPECT_FALSE(fs::exists(out / "members/g_levels=-1-4-_seed=20100818/sweep.done"));
   const CliRun again = run_scarp(t.path, "sweep '" + sweep + "' --out '" + out_s + "' --jobs 1 --quiet");
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(slurp(out / "sweep/summary.json"), slurp(t.path / "ref/sweep/summary.json"));
