@@ -899,19 +899,32 @@ bool profiles_figure(const SweepPlan& p, const GroupStats& gs, std::size_t group
   return true;
 }
 
-}  // namespace
+// Every member's values as the statistics read them (members.csv), and each group's statistics.
+struct Collected {
+  std::vector<Metric> metrics;
+  std::vector<GroupStats> gs;       // per group
+  std::vector<std::string> failed;  // failed members' folder names
+  std::string members_csv;
+  std::size_t done() const {
+    std::size_t n = 0;
+    for (const GroupStats& g : gs) n += g.done.size();
+    return n;
+  }
+};
 
-std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler) {
-  const std::string sdir = sweep_dir(p);
-  fs::create_directories(sdir + "/figures");
-  const std::vector<Metric> metrics = metrics_of(p);
-  std::vector<GroupStats> gs(p.sweep.groups.size());
+Collected collect(const SweepPlan& p) {
+  Collected C;
+  C.metrics = metrics_of(p);
+  C.gs.resize(p.sweep.groups.size());
+  const std::vector<Metric>& metrics = C.metrics;
+  std::vector<GroupStats>& gs = C.gs;
   std::map<std::string, JsonValue> cache;
   // members.csv: every member's values, as the statistics read them
-  std::string mcsv = "member,name,group,seed,status";
+  std::string& mcsv = C.members_csv;
+  mcsv = "member,name,group,seed,status";
   for (const Metric& mt : metrics) { mcsv += ","; mcsv += mt.name; }
   mcsv += "\n";
-  std::vector<std::string> failed;
+  std::vector<std::string>& failed = C.failed;
   for (std::size_t g = 0; g < p.sweep.groups.size(); ++g) {
     std::map<std::string, std::vector<double>> values;
     for (std::size_t m : p.sweep.groups[g].members) {
@@ -934,9 +947,58 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     }
     for (const Metric& mt : metrics) gs[g].stats[mt.name] = analysis::sample_stats(values[mt.name]);
   }
-  write_file_atomic(sdir + "/members.csv", mcsv);
+  return C;
+}
 
-  // summary.json
+Json metrics_json(const std::vector<Metric>& metrics, GroupStats& gs) {
+  Json ms = Json::object();
+  for (const Metric& mt : metrics) {
+    const analysis::SampleStats& s = gs.stats[mt.name];
+    Json x = Json::object();
+    x.set("n", s.n);
+    x.set("missing", gs.missing[mt.name]);
+    x.set("mean", s.n ? Json(s.mean) : Json());
+    x.set("sd", s.n >= 2 ? Json(s.sd) : Json());
+    x.set("min", s.n ? Json(s.min) : Json());
+    x.set("max", s.n ? Json(s.max) : Json());
+    x.set("ci95_low", s.no_interval.empty() ? Json(s.ci95_low) : Json());
+    x.set("ci95_high", s.no_interval.empty() ? Json(s.ci95_high) : Json());
+    if (!s.no_interval.empty()) x.set("ci95_note", s.no_interval);
+    ms.set(mt.name, std::move(x));
+  }
+  return ms;
+}
+
+Json trends_json(const std::vector<TrendResult>& trends) {
+  Json tr = Json::object();
+  tr.set("judged", !trends.empty());
+  for (const TrendResult& r : trends) {
+    Json one = Json::object();
+    one.set("order", analysis::order_name(r.trend.order));
+    Json diffs = Json::array();
+    for (const analysis::TrendDifference& d : r.trend.differences) {
+      Json x = Json::object();
+      x.set("extreme_g", d.extreme_g);
+      x.set("other_g", d.other_g);
+      const analysis::SampleStats& s = d.difference;
+      x.set("n", s.n);
+      x.set("mean", s.n ? Json(s.mean) : Json());
+      x.set("ci95_low", s.no_interval.empty() ? Json(s.ci95_low) : Json());
+      x.set("ci95_high", s.no_interval.empty() ? Json(s.ci95_high) : Json());
+      x.set("order", analysis::order_name(d.order));
+      diffs.push(std::move(x));
+    }
+    one.set("differences", std::move(diffs));
+    tr[r.def->key].set(r.def->family, std::move(one));
+  }
+  return tr;
+}
+
+// sweep/summary.json (docs/outputs.md, "Sweep").
+Json summary_json(const SweepPlan& p, const std::string& scheduler, Collected& C) {
+  const std::string sdir = sweep_dir(p);
+  const std::vector<Metric>& metrics = C.metrics;
+  std::vector<GroupStats>& gs = C.gs;
   Json j = Json::object();
   j.set("sweep", p.sweep.path);
   j.set("base", p.sweep.base_path);
@@ -953,11 +1015,9 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
   for (const SweepAxis& a : p.sweep.axes) keys.push_back(a.key);
   j.set("varied", Json::array(keys));
   j.set("seeds", Json::array(std::vector<long>(p.sweep.seeds.begin(), p.sweep.seeds.end())));
-  std::size_t ndone = 0;
-  for (const GroupStats& g : gs) ndone += g.done.size();
   j.set("members_total", p.sweep.members.size());
-  j.set("members_done", ndone);
-  j.set("members_failed", Json::array(failed));
+  j.set("members_done", C.done());
+  j.set("members_failed", Json::array(C.failed));
   j.set("beds", p.beds.size());
   Json defs = Json::object();
   for (const Metric& mt : metrics) {
@@ -981,51 +1041,18 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     for (std::size_t m : grp.members) names.push_back(p.sweep.members[m].name);
     e.set("members", Json::array(names));
     e.set("n", gs[g].done.size());
-    Json ms = Json::object();
-    for (const Metric& mt : metrics) {
-      const analysis::SampleStats& s = gs[g].stats[mt.name];
-      Json x = Json::object();
-      x.set("n", s.n);
-      x.set("missing", gs[g].missing[mt.name]);
-      x.set("mean", s.n ? Json(s.mean) : Json());
-      x.set("sd", s.n >= 2 ? Json(s.sd) : Json());
-      x.set("min", s.n ? Json(s.min) : Json());
-      x.set("max", s.n ? Json(s.max) : Json());
-      x.set("ci95_low", s.no_interval.empty() ? Json(s.ci95_low) : Json());
-      x.set("ci95_high", s.no_interval.empty() ? Json(s.ci95_high) : Json());
-      if (!s.no_interval.empty()) x.set("ci95_note", s.no_interval);
-      ms.set(mt.name, std::move(x));
-    }
-    e.set("metrics", std::move(ms));
-    Json tr = Json::object();
-    const std::vector<TrendResult> trends = group_trends(metrics, gs[g]);
-    tr.set("judged", !trends.empty());
-    for (const TrendResult& r : trends) {
-      Json one = Json::object();
-      one.set("order", analysis::order_name(r.trend.order));
-      Json diffs = Json::array();
-      for (const analysis::TrendDifference& d : r.trend.differences) {
-        Json x = Json::object();
-        x.set("extreme_g", d.extreme_g);
-        x.set("other_g", d.other_g);
-        const analysis::SampleStats& s = d.difference;
-        x.set("n", s.n);
-        x.set("mean", s.n ? Json(s.mean) : Json());
-        x.set("ci95_low", s.no_interval.empty() ? Json(s.ci95_low) : Json());
-        x.set("ci95_high", s.no_interval.empty() ? Json(s.ci95_high) : Json());
-        x.set("order", analysis::order_name(d.order));
-        diffs.push(std::move(x));
-      }
-      one.set("differences", std::move(diffs));
-      tr[r.def->key].set(r.def->family, std::move(one));
-    }
-    e.set("trends", std::move(tr));
+    e.set("metrics", metrics_json(metrics, gs[g]));
+    e.set("trends", trends_json(group_trends(metrics, gs[g])));
     groups.push(std::move(e));
   }
   j.set("groups", std::move(groups));
-  write_json(sdir + "/summary.json", j);
+  return j;
+}
 
-  // summary.csv: one row per group
+// sweep/summary.csv: one row per group.
+std::string summary_csv(const SweepPlan& p, Collected& C) {
+  const std::vector<Metric>& metrics = C.metrics;
+  std::vector<GroupStats>& gs = C.gs;
   std::string csv = "group,label";
   for (const SweepAxis& a : p.sweep.axes) { csv += ","; csv += csv_field(a.key); }
   csv += ",members,members_done";
@@ -1052,10 +1079,16 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     }
     csv += "\n";
   }
-  write_file_atomic(sdir + "/summary.csv", csv);
+  return csv;
+}
 
-  // figures and the page
-  HtmlReport rep("scarp sweep: " + fs::path(p.sweep.path).filename().string());
+// The report's overview and its statistics by group.
+void statistics_sections(HtmlReport& rep, const SweepPlan& p, const std::string& scheduler,
+                         const Collected& C) {
+  const std::vector<Metric>& metrics = C.metrics;
+  const std::vector<GroupStats>& gs = C.gs;
+  std::vector<std::string> keys;
+  for (const SweepAxis& a : p.sweep.axes) keys.push_back(a.key);
   rep.section("Overview");
   rep.key_values({{"sweep file", p.sweep.path},
                   {"base experiment", p.sweep.base_path},
@@ -1065,12 +1098,12 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
                      return s + (p.sweep.zip ? " (zipped)" : " (grid)");
                    }()},
                   {"seeds", static_cast<long>(p.sweep.seeds.size())},
-                  {"members finished", std::to_string(ndone) + " of " + std::to_string(p.sweep.members.size())},
+                  {"members finished", std::to_string(C.done()) + " of " + std::to_string(p.sweep.members.size())},
                   {"distinct beds", static_cast<long>(p.beds.size())},
                   {"scheduler", scheduler}});
-  if (!failed.empty()) {
+  if (!C.failed.empty()) {
     std::vector<std::string> b;
-    for (const std::string& f : failed) b.push_back(f + ": see members/" + f + "/member.log");
+    for (const std::string& f : C.failed) b.push_back(f + ": see members/" + f + "/member.log");
     rep.paragraph("Failed members (left out of the statistics):");
     rep.bullets(b);
   }
@@ -1082,7 +1115,7 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     t.caption = "Group " + std::to_string(g) + ": " + p.sweep.groups[g].label;
     t.header = {"metric", "n", "mean", "sd", "min", "max", "95 % low", "95 % high"};
     for (const Metric& mt : metrics) {
-      const analysis::SampleStats& s = gs[g].stats[mt.name];
+      const analysis::SampleStats& s = gs[g].stats.at(mt.name);
       const auto cell = [](bool ok, double v) { return ok && std::isfinite(v) ? Cell(v) : Cell("–"); };
       t.add_row({mt.name, static_cast<long>(s.n), cell(s.n > 0, s.mean), cell(s.n > 1, s.sd),
                  cell(s.n > 0, s.min), cell(s.n > 0, s.max), cell(s.no_interval.empty(), s.ci95_low),
@@ -1090,6 +1123,12 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     }
     rep.table(t);
   }
+}
+
+// The report's "Against the paper" section; returns sweep/trends.csv.
+std::string trends_section(HtmlReport& rep, const SweepPlan& p, const Collected& C) {
+  const std::vector<Metric>& metrics = C.metrics;
+  const std::vector<GroupStats>& gs = C.gs;
   rep.section("Against the paper: the trends between g-levels, over the seeds");
   rep.paragraph(
       "The paper (centrifuge and PFC2D alike) finds the widest shear band and the steepest "
@@ -1134,7 +1173,14 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
     }
     rep.table(t);
   }
-  write_file_atomic(sdir + "/trends.csv", tcsv);
+  return tcsv;
+}
+
+// The figures (when the base experiment draws them) and their place in the report.
+void figures_section(HtmlReport& rep, const SweepPlan& p, const Collected& C) {
+  const std::string sdir = sweep_dir(p);
+  const std::vector<Metric>& metrics = C.metrics;
+  const std::vector<GroupStats>& gs = C.gs;
   rep.section("Figures");
   const bool draw = p.sweep.base.output.figures;
   std::vector<std::pair<std::string, std::string>> figs;  // stem, caption
@@ -1165,6 +1211,21 @@ std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler)
   }
   for (const auto& [stem, caption] : figs) rep.svg(read_file(stem + ".svg"), caption);
   if (figs.empty()) rep.paragraph(draw ? "No finished member to draw." : "output.figures is false in the base experiment.");
+}
+
+}  // namespace
+
+std::string write_sweep_report(const SweepPlan& p, const std::string& scheduler) {
+  const std::string sdir = sweep_dir(p);
+  fs::create_directories(sdir + "/figures");
+  Collected C = collect(p);
+  write_file_atomic(sdir + "/members.csv", C.members_csv);
+  write_json(sdir + "/summary.json", summary_json(p, scheduler, C));
+  write_file_atomic(sdir + "/summary.csv", summary_csv(p, C));
+  HtmlReport rep("scarp sweep: " + fs::path(p.sweep.path).filename().string());
+  statistics_sections(rep, p, scheduler, C);
+  write_file_atomic(sdir + "/trends.csv", trends_section(rep, p, C));
+  figures_section(rep, p, C);
   rep.footer("scarp " SCARP_VERSION " sweep; per-member values: members.csv; statistics: summary.json, summary.csv");
   rep.write(sdir + "/report.html");
   return sdir + "/summary.json";
