@@ -144,6 +144,22 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   const ExperimentConfig def = load_experiment((ex / "default.toml").string());
   EXPECT_EQ(seeds.base.specimen.disks_per_layer, def.specimen.disks_per_layer);
   EXPECT_EQ(seeds.base.specimen.radii_m, def.specimen.radii_m);
+  // the fidelity study's sweeps: the full bed, five seeds; the speed factor shares their beds
+  const ExperimentConfig full = load_experiment((ex / "full-study.toml").string());
+  const SweepConfig base = load_sweep((ex / "fidelity/baseline.toml").string(), "/tmp/unused");
+  const SweepConfig speed = load_sweep((ex / "fidelity/speed.toml").string(), "/tmp/unused");
+  ASSERT_EQ(base.members.size(), 5u);
+  ASSERT_EQ(speed.members.size(), 5u);
+  EXPECT_EQ(base.base.specimen.disks_per_layer, full.specimen.disks_per_layer);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(base.members[k].seed, full.specimen.seed + k);
+    EXPECT_EQ(speed.members[k].seed, base.members[k].seed);
+    EXPECT_EQ(base.members[k].config.fault.g_levels, (std::vector<double>{1, 40, 80}));
+    EXPECT_EQ(speed.members[k].config.fault.g_levels, (std::vector<double>{1}));
+    EXPECT_EQ(speed.members[k].config.fault.speed_m_s, 0.065);
+    EXPECT_EQ(stage_fingerprint(speed.members[k].config, Stage::Consolidate),
+              stage_fingerprint(base.members[k].config, Stage::Consolidate));
+  }
   const SweepConfig dip = load_sweep((ex / "sweep-dip.toml").string(), "/tmp/unused");
   ASSERT_EQ(dip.members.size(), 9u);
   ASSERT_EQ(dip.groups.size(), 3u);
