@@ -166,17 +166,9 @@ void embed(HtmlReport& rep, const std::string& stem, const std::string& caption,
 
 std::string yesno(bool b) { return b ? "agrees" : "departs"; }
 
-}  // namespace
-
-std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) {
-  const std::string root = c.output.dir;
-  HtmlReport rep("scarp: " + c.name + " - " + c.fault.sense + " fault (dip " +
-                 format_number(c.fault.dip_deg) + "°) through " +
-                 format_number(c.specimen.height_m * 1e3) + " mm of sand");
-  const StudyAnalysis& S = r.analysis;
+// The experiment in one table.
+void overview_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
   const bool normal = c.fault.sense == "normal";
-  const std::string plateau_word = normal ? "subsidence plateau (mm, below zero)" : "uplift plateau (mm)";
-
   rep.section("Overview");
   rep.paragraph(
       "A 2D discrete-element reproduction of Chang et al., \"Use of centrifuge experiments and "
@@ -209,7 +201,11 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
   if (r.seconds > 0) kv.push_back({"wall time of this run (s)", r.seconds});
   rep.key_values(kv, "The experiment");
 
-  // ----- specimen -----
+}
+
+// The generated bed against the paper's.
+void specimen_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
+  const std::string root = c.output.dir;
   rep.section("Specimen");
   {
     Comparison cmp;
@@ -230,7 +226,11 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
     embed(rep, root + "/generate/bed", "The generated bed, coloured by marker layer", true);
   }
 
-  // ----- consolidation / calibration (other stages' figures, when present) -----
+}
+
+// The consolidation and calibration stages, when they ran.
+void consolidation_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
+  const std::string root = c.output.dir;
   rep.section("Consolidation and calibration");
   if (r.consolidate_ran && !r.consolidate.levels.empty()) {
     Table t;
@@ -268,7 +268,67 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
           ", the Eq. 13 stiffness refreshed).");
   }
 
-  // ----- faulting -----
+}
+
+// One fault run: its figures, its distortion zone by layer, its headline results.
+void fault_run_section(HtmlReport& rep, const ExperimentConfig& c, const RunAnalysis& a) {
+  const bool normal = c.fault.sense == "normal";
+  const std::string plateau_word = normal ? "subsidence plateau (mm, below zero)" : "uplift plateau (mm)";
+  const std::string g = g_label(a.g_level);
+  const std::string d = a.dir + "/";
+  rep.section(g + " g", 3);
+  embed(rep, d + "analysis/fig8_profiles", "Surface deformation profiles dy(x) at every capture, " + g + " g (cf. Fig. 8)", false);
+  embed(rep, d + "analysis/fig17_profiles_snapshots", "Surface profiles at the snapshot throws, measured dashed where given (cf. Fig. 17)", false);
+  embed(rep, d + "analysis/fig19_markers_zone", "Marker layers after faulting with the distortion-zone bounds (cf. Figs. 18, 19)", true);
+  embed(rep, d + "analysis/bed_layers", "Faulted bed coloured by marker layer", true);
+  embed(rep, d + "analysis/bed_shear_strain", "Shear strain since the start of faulting (Falk-Langer)", true);
+  embed(rep, d + "analysis/bed_rotation", "Disk rotation since the start of faulting", true);
+  embed(rep, d + "analysis/surface_metrics",
+        std::string("Surface deformation zone and ") + (normal ? "subsidence" : "uplift") +
+            " vs throw", false);
+  embed(rep, d + "analysis/reaction", "Force of the sand on the block vs throw", false);
+  const double N = a.g_level;
+  Table z;
+  z.caption = "Distortion zone at each marker layer, " + g + " g (model mm; prototype m = x " + g + ")";
+  z.header = {"layer", "elevation (mm)", "upper x (mm)", "lower x (mm)", "width (mm)",
+              "centre x (mm)", "band width (mm)", "width, prototype (m)",
+              "centre x, prototype (m)"};
+  for (const analysis::ZoneLevel& l : a.zone.levels)
+    z.add_row({l.tag, l.elevation_m * 1e3, l.upper_x_m * 1e3, l.lower_x_m * 1e3,
+               l.width_m * 1e3, l.centre_x_m * 1e3, l.band_width_m * 1e3, l.width_m * N,
+               l.centre_x_m * N});
+  rep.table(z);
+  const analysis::SurfaceMetrics& m = a.final_metrics;
+  if (!a.not_measured.empty())
+    rep.paragraph("Surface metrics not measured at " + g + " g (shown as \u2014): " +
+                  a.not_measured + ".");
+  rep.key_values(
+      {{"final throw (mm) / prototype (m)", format_number(a.final_throw_m * 1e3) + " / " + format_number(a.final_throw_m * N)},
+       {"deformation begins at x (mm)", m.zone_start_x_m * 1e3},
+       {"footwall edge of the zone x (mm)", m.zone_end_x_m * 1e3},
+       {"surface zone width (mm) / prototype (m)", format_number(m.zone_width_m * 1e3) + " / " + format_number(m.zone_width_m * N)},
+       {plateau_word, m.plateau_uplift_m * 1e3},
+       {"scarp at x (mm)", m.scarp_x_m * 1e3},
+       {"max surface slope (°)", m.max_slope_deg},
+       {"angular distortion", m.angular_distortion},
+       {"max horizontal extension / shortening", format_number(a.max_extension) + " / " + format_number(a.max_shortening)},
+       {"mean band width (mm) / prototype (m)", format_number(a.zone.mean_band_width_m * 1e3) + " / " + format_number(a.zone.mean_band_width_m * N)},
+       {"near-surface dip of the rupture (°)", a.zone.near_surface_dip_deg},
+       {"rupture reaches the surface at throw (mm)", a.outcrop.throw_m * 1e3},
+       {"max shear strain", a.max_shear_strain}},
+      "Headline results at " + g + " g");
+  if (!a.measured.empty()) {
+    Table mt;
+    mt.caption = "Simulated vs measured surface profiles, " + g + " g";
+    mt.header = {"throw (mm)", "RMS difference (mm)", "max |difference| (mm)", "points"};
+    for (const MeasuredComparison& mc : a.measured)
+      mt.add_row({mc.throw_m * 1e3, mc.rms_m * 1e3, mc.max_abs_m * 1e3, static_cast<long>(mc.points)});
+    rep.table(mt);
+  }
+}
+
+// The fault runs, then each run on its own.
+void faulting_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
   rep.section("Faulting");
   {
     Table t;
@@ -284,61 +344,13 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
                  f.seconds});
     rep.table(t);
   }
-  for (const RunAnalysis& a : S.runs) {
-    const std::string g = g_label(a.g_level);
-    const std::string d = a.dir + "/";
-    rep.section(g + " g", 3);
-    embed(rep, d + "analysis/fig8_profiles", "Surface deformation profiles dy(x) at every capture, " + g + " g (cf. Fig. 8)", false);
-    embed(rep, d + "analysis/fig17_profiles_snapshots", "Surface profiles at the snapshot throws, measured dashed where given (cf. Fig. 17)", false);
-    embed(rep, d + "analysis/fig19_markers_zone", "Marker layers after faulting with the distortion-zone bounds (cf. Figs. 18, 19)", true);
-    embed(rep, d + "analysis/bed_layers", "Faulted bed coloured by marker layer", true);
-    embed(rep, d + "analysis/bed_shear_strain", "Shear strain since the start of faulting (Falk-Langer)", true);
-    embed(rep, d + "analysis/bed_rotation", "Disk rotation since the start of faulting", true);
-    embed(rep, d + "analysis/surface_metrics",
-          std::string("Surface deformation zone and ") + (normal ? "subsidence" : "uplift") +
-              " vs throw", false);
-    embed(rep, d + "analysis/reaction", "Force of the sand on the block vs throw", false);
-    const double N = a.g_level;
-    Table z;
-    z.caption = "Distortion zone at each marker layer, " + g + " g (model mm; prototype m = x " + g + ")";
-    z.header = {"layer", "elevation (mm)", "upper x (mm)", "lower x (mm)", "width (mm)",
-                "centre x (mm)", "band width (mm)", "width, prototype (m)",
-                "centre x, prototype (m)"};
-    for (const analysis::ZoneLevel& l : a.zone.levels)
-      z.add_row({l.tag, l.elevation_m * 1e3, l.upper_x_m * 1e3, l.lower_x_m * 1e3,
-                 l.width_m * 1e3, l.centre_x_m * 1e3, l.band_width_m * 1e3, l.width_m * N,
-                 l.centre_x_m * N});
-    rep.table(z);
-    const analysis::SurfaceMetrics& m = a.final_metrics;
-    if (!a.not_measured.empty())
-      rep.paragraph("Surface metrics not measured at " + g + " g (shown as \u2014): " +
-                    a.not_measured + ".");
-    rep.key_values(
-        {{"final throw (mm) / prototype (m)", format_number(a.final_throw_m * 1e3) + " / " + format_number(a.final_throw_m * N)},
-         {"deformation begins at x (mm)", m.zone_start_x_m * 1e3},
-         {"footwall edge of the zone x (mm)", m.zone_end_x_m * 1e3},
-         {"surface zone width (mm) / prototype (m)", format_number(m.zone_width_m * 1e3) + " / " + format_number(m.zone_width_m * N)},
-         {plateau_word, m.plateau_uplift_m * 1e3},
-         {"scarp at x (mm)", m.scarp_x_m * 1e3},
-         {"max surface slope (°)", m.max_slope_deg},
-         {"angular distortion", m.angular_distortion},
-         {"max horizontal extension / shortening", format_number(a.max_extension) + " / " + format_number(a.max_shortening)},
-         {"mean band width (mm) / prototype (m)", format_number(a.zone.mean_band_width_m * 1e3) + " / " + format_number(a.zone.mean_band_width_m * N)},
-         {"near-surface dip of the rupture (°)", a.zone.near_surface_dip_deg},
-         {"rupture reaches the surface at throw (mm)", a.outcrop.throw_m * 1e3},
-         {"max shear strain", a.max_shear_strain}},
-        "Headline results at " + g + " g");
-    if (!a.measured.empty()) {
-      Table mt;
-      mt.caption = "Simulated vs measured surface profiles, " + g + " g";
-      mt.header = {"throw (mm)", "RMS difference (mm)", "max |difference| (mm)", "points"};
-      for (const MeasuredComparison& mc : a.measured)
-        mt.add_row({mc.throw_m * 1e3, mc.rms_m * 1e3, mc.max_abs_m * 1e3, static_cast<long>(mc.points)});
-      rep.table(mt);
-    }
-  }
+  for (const RunAnalysis& a : r.analysis.runs) fault_run_section(rep, c, a);
+}
 
-  // ----- between g-levels -----
+// The g-levels side by side.
+void compared_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
+  const std::string root = c.output.dir;
+  const StudyAnalysis& S = r.analysis;
   if (S.runs.size() >= 2) {
     rep.section("The g-levels compared");
     for (const std::string& f : S.figures) embed(rep, root + "/" + f, f, false);
@@ -354,22 +366,19 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
     rep.table(t);
   }
 
-  // ----- against the paper -----
-  auto finish = [&] {
-    rep.section("Configuration");
-    rep.preformatted(dump_experiment(c));
-    rep.footer("scarp " SCARP_VERSION ", fingerprint " + fingerprint(c));
-    const std::string path = root + "/report.html";
-    rep.write(path);
-    return path;
-  };
+}
+
+// The paper's text-stated results beside the simulated ones (MODEL.md section 9).
+void against_paper_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
+  const StudyAnalysis& S = r.analysis;
+  const bool normal = c.fault.sense == "normal";
   rep.section("Against the paper");
   if (normal) {
     rep.paragraph(
         "The paper studied reverse faulting only: its statements (where the uplift begins, the "
         "rupture curving out over the footwall, the band's trend with g) are not compared with "
         "a normal fault's results.");
-    return finish();
+    return;
   }
   rep.paragraph(
       "The paper's figures are not available; these are the results its text states (MODEL.md "
@@ -434,7 +443,26 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
   b.push_back("The paper's disks are 20 times the sand's size, which widens the band; a run with "
               "larger disks (a reduced example) widens it further.");
   rep.bullets(b);
-  return finish();
+}
+
+}  // namespace
+
+std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) {
+  HtmlReport rep("scarp: " + c.name + " - " + c.fault.sense + " fault (dip " +
+                 format_number(c.fault.dip_deg) + "°) through " +
+                 format_number(c.specimen.height_m * 1e3) + " mm of sand");
+  overview_section(rep, c, r);
+  specimen_section(rep, c, r);
+  consolidation_section(rep, c, r);
+  faulting_section(rep, c, r);
+  compared_section(rep, c, r);
+  against_paper_section(rep, c, r);
+  rep.section("Configuration");
+  rep.preformatted(dump_experiment(c));
+  rep.footer("scarp " SCARP_VERSION ", fingerprint " + fingerprint(c));
+  const std::string path = c.output.dir + "/report.html";
+  rep.write(path);
+  return path;
 }
 
 }  // namespace scarp
