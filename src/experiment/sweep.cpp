@@ -903,6 +903,7 @@ bool profiles_figure(const SweepPlan& p, const GroupStats& gs, std::size_t group
 struct Collected {
   std::vector<Metric> metrics;
   std::vector<GroupStats> gs;       // per group
+  std::vector<std::vector<TrendResult>> trends;  // per group, from gs
   std::vector<std::string> failed;  // failed members' folder names
   std::string members_csv;
   std::size_t done() const {
@@ -926,7 +927,6 @@ Collected collect(const SweepPlan& p) {
   mcsv += "\n";
   std::vector<std::string>& failed = C.failed;
   for (std::size_t g = 0; g < p.sweep.groups.size(); ++g) {
-    std::map<std::string, std::vector<double>> values;
     for (std::size_t m : p.sweep.groups[g].members) {
       const bool done = sweep_member_done(p, m);
       const std::string status = done ? "done" : sweep_member_failed(p, m) ? "failed" : "not finished";
@@ -937,15 +937,21 @@ Collected collect(const SweepPlan& p) {
       for (const Metric& mt : metrics) {
         std::optional<double> v;
         if (done) v = member_value(member_dir(p, m), mt, cache);
-        if (v) values[mt.name].push_back(*v);
-        else if (done) ++gs[g].missing[mt.name];
+        if (!v && done) ++gs[g].missing[mt.name];
         if (done) gs[g].by_member[mt.name].push_back(v ? *v : std::nan(""));
         mcsv += ",";
         mcsv += (v ? json_number(*v) : std::string());
       }
       mcsv += "\n";
     }
-    for (const Metric& mt : metrics) gs[g].stats[mt.name] = analysis::sample_stats(values[mt.name]);
+    for (const Metric& mt : metrics) {  // the members that had the value, in member order
+      std::vector<double> have;
+      if (const auto it = gs[g].by_member.find(mt.name); it != gs[g].by_member.end())
+        for (double x : it->second)
+          if (!std::isnan(x)) have.push_back(x);
+      gs[g].stats[mt.name] = analysis::sample_stats(have);
+    }
+    C.trends.push_back(group_trends(metrics, gs[g]));
   }
   return C;
 }
@@ -1042,7 +1048,7 @@ Json summary_json(const SweepPlan& p, const std::string& scheduler, Collected& C
     e.set("members", Json::array(names));
     e.set("n", gs[g].done.size());
     e.set("metrics", metrics_json(metrics, gs[g]));
-    e.set("trends", trends_json(group_trends(metrics, gs[g])));
+    e.set("trends", trends_json(C.trends[g]));
     groups.push(std::move(e));
   }
   j.set("groups", std::move(groups));
@@ -1127,8 +1133,6 @@ void statistics_sections(HtmlReport& rep, const SweepPlan& p, const std::string&
 
 // The report's "Against the paper" section; returns sweep/trends.csv.
 std::string trends_section(HtmlReport& rep, const SweepPlan& p, const Collected& C) {
-  const std::vector<Metric>& metrics = C.metrics;
-  const std::vector<GroupStats>& gs = C.gs;
   rep.section("Against the paper: the trends between g-levels, over the seeds");
   rep.paragraph(
       "The paper (centrifuge and PFC2D alike) finds the widest shear band and the steepest "
@@ -1143,7 +1147,7 @@ std::string trends_section(HtmlReport& rep, const SweepPlan& p, const Collected&
       "perpendicular to the band from the strain field.");
   std::string tcsv = "group,statement,metric,extreme_g,other_g,n,mean_difference,ci95_low,ci95_high,order,statement_order\n";
   for (std::size_t g = 0; g < p.sweep.groups.size(); ++g) {
-    const std::vector<TrendResult> trends = group_trends(metrics, gs[g]);
+    const std::vector<TrendResult>& trends = C.trends[g];
     if (trends.empty()) {
       rep.paragraph("Group " + std::to_string(g) + " (" + p.sweep.groups[g].label +
                     "): fewer than two g-levels, no trend to judge.");
