@@ -86,7 +86,11 @@ void ThreadGovernor::report(long steps, double seconds) {
   since_probe_ += chunk_steps_;
   chunk_steps_ = 0;
   chunk_seconds_ = 0;
-  const bool changed = settled_rate_ > 0 && std::abs(run_rate_ / settled_rate_ - 1.0) > o_.change;
+  // Only a change that could make another count faster restarts the probing: a rise on fewer
+  // threads than max (the load went away), a fall on more than one (a load came).  A fall on
+  // one thread means every core is busy, and probing more threads then only costs.
+  const double r = settled_rate_ > 0 ? run_rate_ / settled_rate_ : 1.0;
+  const bool changed = (current_ < max_ && r > 1.0 + o_.change) || (current_ > 1 && r < 1.0 - o_.change);
   if (changed) stretch_ = o_.run_steps;
   if (changed || since_probe_ >= stretch_) start_probe();
 }

@@ -33,7 +33,8 @@ class SpinSleepBarrier {
 // below max, one more first) for `probe_steps`, and keeps the probe's count when that was
 // faster by more than `margin`.  A probe that loses doubles the stretch before the next one (up
 // to `max_run_steps`), so a quiet machine pays under 1 % for the probes; a change of the
-// measured speed by more than `change` restarts the probing at once.
+// measured speed by more than `change` that another count could gain from (a rise below
+// `max`, a fall above one thread) restarts the probing at once.
 class ThreadGovernor {
  public:
   struct Options {

@@ -61,6 +61,28 @@ TEST(ThreadGovernor, ReturnsToAllThreadsWhenTheLoadLeaves) {
   EXPECT_EQ(g.threads(), 2);
 }
 
+TEST(ThreadGovernor, AFallOnOneThreadDoesNotRestartTheProbes) {
+  ThreadGovernor g(2);
+  drive(g, 5000, [](int t) { return t == 2 ? 600.0 : 1000.0; });
+  ASSERT_EQ(g.threads(), 1);
+  const long before = g.probes();
+  // a second load arrives: one thread halves, two threads are slower still; probing two
+  // threads cannot gain, so only the backed-off probes run (5000 to 45000: at most 4)
+  drive(g, 40000, [](int t) { return t == 2 ? 300.0 : 500.0; });
+  EXPECT_EQ(g.threads(), 1);
+  EXPECT_LE(g.probes() - before, 4);
+}
+
+TEST(ThreadGovernor, ARiseOnOneThreadProbesAtOnce) {
+  ThreadGovernor g(2);
+  drive(g, 5000, [](int t) { return t == 2 ? 300.0 : 500.0; });
+  ASSERT_EQ(g.threads(), 1);
+  // the loads leave: one thread doubles, and two are faster still; the rise restarts the
+  // probing, so two threads are back within a chunk and a probe
+  drive(g, 1200, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
+  EXPECT_EQ(g.threads(), 2);
+}
+
 TEST(ThreadGovernor, ClimbsToTheFastestCountOfMany) {
   ThreadGovernor g(4);
   // four threads on a machine with three free cores: three is fastest
