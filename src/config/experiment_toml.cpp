@@ -850,7 +850,9 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
   const char* name = stage == Stage::Generate      ? "generate"
                      : stage == Stage::Consolidate ? "consolidate"
                                                    : "fault";
-  return fnv1a_hex(std::string("scarp-stage-fingerprint-v2 ") + name + "\n" +
+  // v3: generation numbers the balls in cell order (the same physics with other rounding), so
+  // a stage made by an earlier scarp is rerun, not reused beside newer ones
+  return fnv1a_hex(std::string("scarp-stage-fingerprint-v3 ") + name + "\n" +
                    dump_impl(config, keep));
 }
 

@@ -8,8 +8,11 @@
 #include <istream>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <ostream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include "engine/contact_law.h"
 #include "engine/wall_kernel.h"
@@ -149,6 +152,10 @@ void World::set_ball_velocity(std::size_t i, double vx, double vy, double w) {
   hot_dirty_ = true;
 }
 
+void World::ensure_hot() {
+  if (hot_dirty_ || hot_.size() != size()) refresh_hot();
+}
+
 void World::refresh_hot() {
   const Profile::Scope timed(profile_, "hot records");
   const std::size_t n = size();
@@ -190,47 +197,88 @@ void World::set_wall_friction(std::size_t w, double mu) { walls_[w].mu = mu; }
 void World::remove_balls(const std::vector<char>& remove) {
   const std::size_t n = size();
   if (remove.size() != n) throw std::invalid_argument("remove mask has the wrong size");
-  std::vector<int> map(n, -1);
-  std::size_t m = 0;
+  std::vector<std::size_t> keep;
+  keep.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
-    if (!remove[i]) map[i] = static_cast<int>(m++);
-  auto compact = [&](auto& v) {
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!remove[i]) v[k++] = v[i];
-    v.resize(m);
+    if (!remove[i]) keep.push_back(i);
+  reorder(keep);
+}
+
+std::vector<std::size_t> World::spatial_order(double cell) const {
+  const std::size_t n = size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (n == 0) return order;
+  double xmin = x_[0], ymin = y_[0], rmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xmin = std::min(xmin, x_[i]);
+    ymin = std::min(ymin, y_[i]);
+    rmax = std::max(rmax, r_[i]);
+  }
+  if (!(cell > 0.0)) cell = 2.0 * rmax;
+  if (!(cell > 0.0)) return order;
+  // Integer cells (the key depends on the positions alone, never on the threads); rows of
+  // cells from the bottom, each left to right; ties keep the index order.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i)
+    key[i] = {static_cast<std::uint64_t>((y_[i] - ymin) / cell),
+              static_cast<std::uint64_t>((x_[i] - xmin) / cell)};
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  return order;
+}
+
+void World::reorder(const std::vector<std::size_t>& order) {
+  const std::size_t n = size(), m = order.size();
+  std::vector<int> map(n, -1);  // old index -> new
+  for (std::size_t k = 0; k < m; ++k) {
+    if (order[k] >= n) throw std::invalid_argument("reorder: ball index out of range");
+    if (map[order[k]] >= 0) throw std::invalid_argument("reorder: a ball is listed twice");
+    map[order[k]] = static_cast<int>(k);
+  }
+  auto take = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out(m);
+    for (std::size_t k = 0; k < m; ++k) out[k] = v[order[k]];
+    v = std::move(out);
   };
-  compact(x_), compact(y_), compact(th_), compact(vx_), compact(vy_), compact(w_);
-  compact(fx_), compact(fy_), compact(tq_), compact(r_), compact(m_), compact(inv_m_);
-  compact(inv_i_), compact(kn_), compact(ks_), compact(mu_), compact(alpha_), compact(rho_);
-  compact(tag_), compact(id_), compact(xref_), compact(yref_);
+  take(x_), take(y_), take(th_), take(vx_), take(vy_), take(w_);
+  take(fx_), take(fy_), take(tq_), take(r_), take(m_), take(inv_m_);
+  take(inv_i_), take(kn_), take(ks_), take(mu_), take(alpha_), take(rho_);
+  take(tag_), take(id_), take(xref_), take(yref_);
   hot_dirty_ = true;
 
   // Keep the shear history of surviving pairs, renumbered, as one row per ball (internal and
-  // cross merged); the rebuild below looks history up by (i, j) in these rows.
-  std::vector<int> npj;
-  std::vector<double> nfs;
+  // cross merged) under the pair's new first ball; the rebuild below looks history up by
+  // (i, j) in these rows.  (Kept in the old rows' order: with the order unchanged, as after a
+  // removal, the rows are exactly those the rebuild had before.)
   std::vector<std::size_t> nrow(m + 1, 0);
+  struct Kept {
+    int i, j;
+    double fs;
+  };
+  std::vector<Kept> kept;
   if (prow_.size() == n + 1 && crow_.size() == n + 1) {
+    auto keep_pair = [&](std::size_t i, int j, double fs) {
+      const int a = map[i], b = map[static_cast<std::size_t>(j)];
+      if (a < 0 || b < 0 || fs == 0.0) return;
+      kept.push_back({std::min(a, b), std::max(a, b), fs});
+      ++nrow[static_cast<std::size_t>(std::min(a, b)) + 1];
+    };
     for (std::size_t i = 0; i < n; ++i) {
-      if (map[i] < 0) continue;
-      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k)
-        if (map[pj_[k]] >= 0 && pfs_[k] != 0.0) {
-          npj.push_back(map[pj_[k]]);
-          nfs.push_back(pfs_[k]);
-          ++nrow[map[i] + 1];
-        }
-      for (std::size_t k = crow_[i]; k < crow_[i + 1]; ++k)
-        if (map[cj_[k]] >= 0 && cfs_[k] != 0.0) {
-          npj.push_back(map[cj_[k]]);
-          nfs.push_back(cfs_[k]);
-          ++nrow[map[i] + 1];
-        }
+      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) keep_pair(i, pj_[k], pfs_[k]);
+      for (std::size_t k = crow_[i]; k < crow_[i + 1]; ++k) keep_pair(i, cj_[k], cfs_[k]);
     }
   }
   for (std::size_t i = 0; i < m; ++i) nrow[i + 1] += nrow[i];
-  pj_ = std::move(npj);
-  pfs_ = std::move(nfs);
+  pj_.assign(kept.size(), 0);
+  pfs_.assign(kept.size(), 0.0);
+  {
+    std::vector<std::size_t> fill(nrow.begin(), nrow.end() - 1);
+    for (const Kept& e : kept) {
+      const std::size_t q = fill[static_cast<std::size_t>(e.i)]++;
+      pj_[q] = e.j;
+      pfs_[q] = e.fs;
+    }
+  }
   prow_ = std::move(nrow);
   crow_.assign(m + 1, 0);
   ci_.clear(), cj_.clear(), cfs_.clear();
@@ -238,13 +286,13 @@ void World::remove_balls(const std::vector<char>& remove) {
   std::vector<int> nww;
   std::vector<double> nwfs;
   if (wrow_.size() == n + 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (map[i] < 0) continue;
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = order[k];
       for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
         if (wfs_[e] == 0.0) continue;
         nww.push_back(wwall_[e]);
         nwfs.push_back(wfs_[e]);
-        ++nwrow[map[i] + 1];
+        ++nwrow[k + 1];
       }
     }
   }
@@ -474,16 +522,26 @@ void World::ensure_lanes(int lanes) {
   };
   const std::size_t n = size();
   // measured speed of the last lanes (weight per second), smoothed
+  // (summed over the lanes' builds until 50 steps are timed: a falling deposit rebuilds its
+  // lists every ~25 steps, and each build starts its lanes' clocks afresh)
   if (lane_speed_.size() == lanes_.size()) {
-    for (std::size_t L = 0; L < lanes_.size(); ++L)
-      if (lanes_[L].seconds > 0.0 && lanes_[L].steps >= 50) {
-        const double v = lanes_[L].weight * static_cast<double>(lanes_[L].steps) / lanes_[L].seconds;
+    lane_clock_.resize(lanes_.size());
+    for (std::size_t L = 0; L < lanes_.size(); ++L) {
+      LaneClock& c = lane_clock_[L];
+      c.work += lanes_[L].weight * static_cast<double>(lanes_[L].steps);
+      c.seconds += lanes_[L].seconds;
+      c.steps += lanes_[L].steps;
+      if (c.seconds > 0.0 && c.steps >= 50) {
+        const double v = c.work / c.seconds;
         lane_speed_[L] = lane_speed_[L] > 0.0 ? 0.5 * (lane_speed_[L] + v) : v;
+        c = LaneClock{};
       }
+    }
   }
   if (lanes_.size() != T) {  // another lane count (the governor's): keep these speeds for its return
     if (lane_speed_saved_.size() <= std::max(T, lanes_.size())) lane_speed_saved_.resize(std::max(T, lanes_.size()) + 1);
     if (!lanes_.empty()) lane_speed_saved_[lanes_.size()] = lane_speed_;
+    lane_clock_.clear();
     lane_speed_ = lane_speed_saved_[T].size() == T ? lane_speed_saved_[T] : std::vector<double>(T, 0.0);
   }
   std::vector<double> share(T, 1.0);
@@ -624,10 +682,13 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   double* __restrict KT = kt_.data();
   double* __restrict KR = kr_.data();
   for (std::size_t i = ln.b0; i < ln.b1; ++i) KT[i] = KR[i] = 0.0;
+  // (from the hot records: the same values as the flat arrays, one cache line per ball)
+  const kernel::Hot* __restrict HOT = hot_.data();
   auto touching = [&](std::size_t i, std::size_t j) {
-    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
+    const kernel::Hot &a = HOT[i], &b = HOT[j];
+    const double dx = b.x - a.x, dy = b.y - a.y, rs = a.r + b.r;
     if (dx * dx + dy * dy >= rs * rs) return;
-    const double kn = law::series(kn_[i], kn_[j]), ks = law::series(ks_[i], ks_[j]);
+    const double kn = law::series(a.kn, b.kn), ks = law::series(a.ks, b.ks);
     if (i >= ln.b0 && i < ln.b1) KT[i] += kn, KR[i] += ks;
     if (j >= ln.b0 && j < ln.b1) KT[j] += kn, KR[j] += ks;
   };
@@ -668,6 +729,7 @@ double World::dt_from_lanes(double safety, const Slot* minima, std::size_t lanes
 
 void World::refresh_dt() {
   ensure_lists();
+  ensure_hot();  // lane_dt_min reads them
   ensure_lanes(nthreads());
   const Profile::Scope timed(profile_, "time-step refresh");
   const std::size_t T = lanes_.size();
@@ -948,7 +1010,7 @@ void World::step(long nsteps) {
     const double t0 = governed_now ? omp_get_wtime() : 0.0;
     ensure_lists();
     const double h = dt();
-    if (hot_dirty_ || hot_.size() != size()) refresh_hot();
+    ensure_hot();
     ensure_lanes(nthreads());
     const long chunk = governed_now ? std::min(nsteps - done, governor_.steps_left()) : nsteps - done;
     const long d = advance(chunk, h);

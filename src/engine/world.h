@@ -91,6 +91,17 @@ class World {
   void set_wall(std::size_t k, const Wall& w);
   // Removes every ball with remove[i] != 0; contact history of the remaining ones is kept.
   void remove_balls(const std::vector<char>& remove);
+  // Renumbers the balls: new index k is the ball that had index order[k] (a ball left out is
+  // removed; one listed twice is an error).  Every per-ball quantity, the persistent id and
+  // the contact history go with their ball.  The balls' order is the order in which each one
+  // sums its contact forces, so a renumbered world follows the same physics with other
+  // rounding: results after it are not bit-identical to the unrenumbered world's.
+  void reorder(const std::vector<std::size_t>& order);
+  // The balls in cell order (rows of square cells of side `cell` from the bottom, each left to
+  // right; 0: the largest diameter), ties by index: as reorder()'s argument it puts spatial
+  // neighbours near each other in memory, which is what the pair loop's speed depends on (in
+  // the order a deposit is placed, the full bed's pair forces cost 1.5x).
+  std::vector<std::size_t> spatial_order(double cell = 0.0) const;
   void set_group_velocity(int group, double vx, double vy);
   void set_g_level(double n) { settings_.g_level = n; }
   void set_threads(int n) { settings_.threads = n; }
@@ -222,6 +233,7 @@ class World {
   bool hot_dirty_ = true;
   kernel::Kind kind_ = kernel::best_kind();
   void refresh_hot();
+  void ensure_hot();  // refresh_hot() when stale
   // cold
   std::vector<int> tag_;
   std::vector<long> id_;
@@ -269,6 +281,8 @@ class World {
   std::vector<Lane> lanes_;
   bool lanes_stale_ = true;
   std::vector<double> lane_speed_;  // per lane index: smoothed weight per second
+  struct LaneClock { double work = 0, seconds = 0; long steps = 0; };  // not yet in lane_speed_
+  std::vector<LaneClock> lane_clock_;
   std::vector<double> lane_shares_;  // set_lane_shares
   std::vector<std::vector<double>> lane_speed_saved_;  // lane_speed_ by lane count
   ThreadGovernor governor_;          // how many threads the next steps use (engine/threads.h)

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
@@ -110,6 +113,100 @@ void place_layer(World& w, const BallMaterial& mat, const std::vector<double>& r
 
 }  // namespace
 
+namespace {
+
+// The stage's progress, saved on one line in front of the World state in its checkpoint.
+struct GenerateProgress {
+  int phase = 1;           // 1: the deposit settles; 2: the trimmed bed; 3: at the target weight
+  long landed = -1;        // GenerateResult::steps_to_landing
+  long deposit_steps = 0;  // GenerateResult::steps_deposit
+};
+
+std::string progress_line(const GenerateProgress& p) {
+  return "phase = " + std::to_string(p.phase) + " landed = " + std::to_string(p.landed) +
+         " deposit = " + std::to_string(p.deposit_steps) + "\n";
+}
+
+GenerateProgress read_progress_line(const std::string& line, const std::string& dir) {
+  GenerateProgress p;
+  std::istringstream head(line);
+  std::string k1, e1, k2, e2, k3, e3;
+  if (!(head >> k1 >> e1 >> p.phase >> k2 >> e2 >> p.landed >> k3 >> e3 >> p.deposit_steps) ||
+      k1 != "phase" || k2 != "landed" || k3 != "deposit" || e1 != "=" || e2 != "=" || e3 != "=")
+    throw RunError(dir + "/generate.ckpt: not a checkpoint of this scarp's generate stage "
+                   "(an older scarp's, or damaged); delete it to generate the bed from the start");
+  return p;
+}
+
+// The deposit: the container, and specimen.layers layers of disks placed without overlap,
+// with the deposition's friction and damping and the Eq. 13 stiffness.
+World new_deposit(const ExperimentConfig& c, const DepthStiffness& law, double stack_top) {
+  const SpecimenConfig& sp = c.specimen;
+  World::Settings s;
+  s.g_level = 1.0;
+  s.dt_safety = c.contact.dt_safety;
+  s.threads = c.threads;
+  s.skin = 0.5e-3;
+  World w(s);
+  add_container(w, container_from(c, stack_top * 1.2 + 0.05));
+  BallMaterial mat;
+  mat.density = sp.density_kg_m3;
+  mat.kn = law.kn0;
+  mat.ks = law.kn0 / law.kn_over_ks;
+  mat.mu = sp.deposition_friction;
+  mat.alpha = sp.deposition_damping;
+  std::mt19937_64 rng(sp.seed);
+  const std::vector<long> counts = counts_for(sp.disks_per_layer, sp.count_fractions);
+  for (int layer = 0; layer < sp.layers; ++layer)
+    place_layer(w, mat, sp.radii_m, counts, sp.box_left_m, sp.box_right_m,
+                layer * sp.layer_thickness_m, (layer + 1) * sp.layer_thickness_m, rng, layer + 1);
+  // Spatial neighbours near each other in memory: the pair loop's speed depends on it
+  // (placed layer by layer and, in a layer, largest disks first, a ball's neighbours are
+  // scattered over thousands of indices).
+  w.reorder(w.spatial_order());
+  apply_depth_stiffness(w, law);
+  return w;
+}
+
+// Deletes the disks whose centre is above the bed height, numbers the rest in cell order
+// again (the fall mixed the deposit's order) and gives them the working friction and damping.
+void trim_deposit(World& w, const ExperimentConfig& c, const DepthStiffness& law) {
+  std::vector<std::size_t> keep;
+  for (const std::size_t i : w.spatial_order())
+    if (!(w.y()[i] > c.specimen.height_m)) keep.push_back(i);
+  w.reorder(keep);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    w.set_ball_friction(i, c.contact.friction);
+    w.set_ball_damping(i, c.contact.local_damping);
+  }
+  apply_depth_stiffness(w, law);
+}
+
+// One settling phase under the progress line; returns the steps taken.
+long settle_phase(World& w, SettleOptions& so, const char* stage, const StageContext& ctx,
+                  const std::function<void(long)>& save) {
+  so.stage = stage;
+  if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+  const long n = settle(w, so, ctx, save).steps;
+  if (ctx.progress) ctx.progress->end();
+  return n;
+}
+
+SpecimenInfo generated_info(const ExperimentConfig& c, const BedMeasure& bm) {
+  SpecimenInfo info;
+  info.stage = "generate";
+  info.fingerprint = fingerprint(c);
+  info.g_level = 1.0;
+  info.height_m = c.specimen.height_m;
+  info.box_left_m = c.specimen.box_left_m;
+  info.box_right_m = c.specimen.box_right_m;
+  info.surface_m = bm.surface_m;
+  info.seed = c.specimen.seed;
+  return info;
+}
+
+}  // namespace
+
 GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) {
   const double t0 = wall_seconds();
   std::filesystem::create_directories(ctx.dir);
@@ -117,104 +214,58 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   const DepthStiffness law = depth_stiffness_from(c.contact);
   const double stack_top = sp.layers * sp.layer_thickness_m;
   const BedWindow win = central_window(sp.box_left_m, sp.box_right_m, c.consolidation.central_fraction);
-
   const StageProfiler prof(ctx, "generate");
   Checkpointer ckpt(ctx, "generate", "generate");
+
   World w;
-  int phase = 1;
+  GenerateProgress p;
   if (auto payload = ckpt.load()) {
     std::istringstream in(*payload);
     std::string line;
     std::getline(in, line);
-    if (line.rfind("phase = ", 0) != 0) throw RunError(ctx.dir + ": generate checkpoint is malformed");
-    phase = std::stoi(line.substr(8));
+    p = read_progress_line(line, ctx.dir);
     w.load_state(in);
     w.set_threads(c.threads);
     ctx.event("generate", "resumed at step " + std::to_string(w.step_count()) + ", phase " +
-                              std::to_string(phase));
+                              std::to_string(p.phase));
   } else {
-    World::Settings s;
-    s.g_level = 1.0;
-    s.dt_safety = c.contact.dt_safety;
-    s.threads = c.threads;
-    s.skin = 0.5e-3;
-    w = World(s);
-    add_container(w, container_from(c, stack_top * 1.2 + 0.05));
-    BallMaterial mat;
-    mat.density = sp.density_kg_m3;
-    mat.kn = law.kn0;
-    mat.ks = law.kn0 / law.kn_over_ks;
-    mat.mu = sp.deposition_friction;
-    mat.alpha = sp.deposition_damping;
-    std::mt19937_64 rng(sp.seed);
-    const std::vector<long> counts = counts_for(sp.disks_per_layer, sp.count_fractions);
-    for (int layer = 0; layer < sp.layers; ++layer)
-      place_layer(w, mat, sp.radii_m, counts, sp.box_left_m, sp.box_right_m,
-                  layer * sp.layer_thickness_m, (layer + 1) * sp.layer_thickness_m, rng, layer + 1);
-    apply_depth_stiffness(w, law);
+    w = new_deposit(c, law, stack_top);
     ctx.event("generate", "placed " + std::to_string(w.size()) + " disks in " +
                               std::to_string(sp.layers) + " layers");
   }
   w.set_profile(prof.get());
-  auto save = [&](long) {
-    ckpt.maybe([&] {
-      std::ostringstream o;
-      o << "phase = " << phase << "\n";
-      w.save_state(o);
-      return o.str();
-    }, w.step_count());
-  };
+  auto payload = [&] { std::ostringstream o; o << progress_line(p); w.save_state(o); return o.str(); };
+  auto save = [&](long) { ckpt.maybe(payload, w.step_count()); };
   SettleOptions so =
       settle_options(sp, law, guard_box(sp.box_left_m, sp.box_right_m, 0.0, stack_top * 1.2 + 0.05));
   long steps = 0;
-  if (phase == 1) {
-    so.stage = "generate: settling the deposited layers";
-    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-    steps += settle(w, so, ctx, save).steps;
-    if (ctx.progress) ctx.progress->end();
-    // trim: delete the disks whose centre is above the bed height, restore working friction
-    std::vector<char> cut(w.size(), 0);
-    for (std::size_t i = 0; i < w.size(); ++i) cut[i] = w.y()[i] > sp.height_m;
-    w.remove_balls(cut);
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      w.set_ball_friction(i, c.contact.friction);
-      w.set_ball_damping(i, c.contact.local_damping);
-    }
-    apply_depth_stiffness(w, law);
-    phase = 2;
-    ckpt.maybe([&] {
-      std::ostringstream o;
-      o << "phase = " << phase << "\n";
-      w.save_state(o);
-      return o.str();
-    }, w.step_count(), true);
-    ctx.event("generate", "trimmed to " + std::to_string(w.size()) + " disks");
+  if (p.phase == 1) {
+    so.landed_step = &p.landed;
+    steps += settle_phase(w, so, "generate: settling the deposited layers", ctx, save);
+    so.landed_step = nullptr;
+    p.deposit_steps = w.step_count();
+    trim_deposit(w, c, law);
+    p.phase = 2;
+    ckpt.maybe(payload, w.step_count(), true);
+    ctx.event("generate", "the deposit landed at step " + std::to_string(p.landed) +
+                              " and settled at step " + std::to_string(p.deposit_steps) +
+                              "; trimmed to " + std::to_string(w.size()) + " disks");
   }
-  if (phase == 2) {
-    so.stage = "generate: settling the trimmed bed";
-    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-    steps += settle(w, so, ctx, save).steps;
-    if (ctx.progress) ctx.progress->end();
+  if (p.phase == 2) {
+    steps += settle_phase(w, so, "generate: settling the trimmed bed", ctx, save);
     // optional: the disk density that gives the target unit weight at this solid fraction
     if (sp.target_unit_weight_kN_m3 > 0.0) {
-      const double sf = measure_bed(w, win).solid_fraction;
-      const double rho = sp.target_unit_weight_kN_m3 * 1e3 / (9.81 * sf);
+      const double rho = sp.target_unit_weight_kN_m3 * 1e3 / (9.81 * measure_bed(w, win).solid_fraction);
       for (std::size_t i = 0; i < w.size(); ++i) w.set_ball_density(i, rho);
       ctx.event("generate", "density set to " + std::to_string(rho) +
                                 " kg/m^3 for the target unit weight; settling again");
-      phase = 3;
+      p.phase = 3;
     }
   }
-  if (phase == 3) {
-    so.stage = "generate: settling at the target unit weight";
-    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-    steps += settle(w, so, ctx, save).steps;
-    if (ctx.progress) ctx.progress->end();
-  }
+  if (p.phase == 3) steps += settle_phase(w, so, "generate: settling at the target unit weight", ctx, save);
 
   const BedMeasure bm = measure_bed(w, win);
   tag_marker_layers(w, sp.marker_spacing_m, sp.marker_thickness_m, bm.surface_m);
-
   GenerateResult r;
   r.disks = bm.disks;
   r.solid_fraction = bm.solid_fraction;
@@ -222,17 +273,11 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   r.height_m = bm.surface_m;
   r.coordination = bm.coordination;
   r.steps = steps;
+  r.steps_to_landing = p.landed;
+  r.steps_deposit = p.deposit_steps;
+  r.steps_trimmed = w.step_count() - p.deposit_steps;
   r.specimen_path = ctx.dir + "/" + layout::kSpecimen;
-  SpecimenInfo info;
-  info.stage = "generate";
-  info.fingerprint = fingerprint(c);
-  info.g_level = 1.0;
-  info.height_m = sp.height_m;
-  info.box_left_m = sp.box_left_m;
-  info.box_right_m = sp.box_right_m;
-  info.surface_m = bm.surface_m;
-  info.seed = sp.seed;
-  save_specimen(r.specimen_path, w, info);
+  save_specimen(r.specimen_path, w, generated_info(c, bm));
   r.seconds = wall_seconds() - t0;
   write_generate_outputs(c, ctx.dir, w, r);
   ckpt.remove();

@@ -25,6 +25,12 @@ struct GenerateResult {
   double coordination = 0;
   double seconds = 0;           // wall time of this run (a resumed run counts its own part)
   long steps = 0;
+  // Where the steps go (absolute step counts, so a resumed run gives the same): the deposit
+  // falls until it rests on its contacts (mean coordination >= 1 at a check), then settles to
+  // the unbalanced-force ratio; the trimmed bed settles again.
+  long steps_to_landing = -1;   // the deposit's fall
+  long steps_deposit = 0;       // the fall and the settling of the deposit, to the trim
+  long steps_trimmed = 0;       // the trimmed bed's settling (and the target-weight one)
   std::string specimen_path;
 };
 

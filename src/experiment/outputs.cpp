@@ -1,5 +1,6 @@
 #include "experiment/outputs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -119,6 +120,10 @@ void write_generate_outputs(const ExperimentConfig& c, const std::string& dir, c
   j.set("bed_height_mm", r.height_m * 1e3);
   j.set("coordination", r.coordination);
   j.set("steps", r.steps);
+  // where the steps go: the deposit's fall, its settling, the trimmed bed's settling
+  if (r.steps_to_landing >= 0) j.set("steps_falling", r.steps_to_landing);
+  j.set("steps_settling_deposit", r.steps_deposit - std::max(0L, r.steps_to_landing));
+  j.set("steps_settling_trimmed", r.steps_trimmed);
   j.set("wall_time_s", r.seconds);
   j.set("threads", c.threads);
   j.set("seed", static_cast<long>(c.specimen.seed));

@@ -89,6 +89,9 @@ struct SettleOptions {
   double min_coordination = 1.0;    // and at least this many contacts per ball on average
   const DepthStiffness* stiffness = nullptr;  // refresh Eq. 13 at each check when given
   RestCriterion* rest = nullptr;    // also wait for this measure to rest, when given
+  // When given and still < 0: set to the absolute step of the first check at which the balls
+  // rest on their contacts (mean coordination >= min_coordination), e.g. a deposit has landed.
+  long* landed_step = nullptr;
   GuardLimits guards;
 };
 

@@ -50,6 +50,7 @@ TEST(Consolidate, SettlementGrowsStressFollowsOverburden) {
   TempDir t("consolidate_growth");
   ExperimentConfig c = small_config(t.str());
   c.output.figures = true;  // the figures are part of the stage's contract
+  c.consolidation.profile_columns = 3;  // one 6 mm circle in this 300-disk bed scatters by 35 % at 1 g
   const ConsolidateResult r = run_consolidate(c, context(t.str() + "/consolidate"), options(bed));
   ASSERT_EQ(r.levels.size(), 3u);
   EXPECT_GT(r.disks, 200);
@@ -284,7 +285,7 @@ TEST(Consolidate, ProfileColumnsWiderThanTheBedAreAnInputError) {
     EXPECT_EQ(m.rfind("consolidation.profile_columns = 5 circles", 0), 0u) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   }
-  c.consolidation.profile_columns = 3;  // 36 mm: fits exactly
+  c.consolidation.profile_columns = 3;  // one 6 mm circle in this 300-disk bed scatters by 35 % at 1 g  // 36 mm: fits exactly
   const ConsolidateResult r = run_consolidate(c, context(t.str() + "/y"), options(bed));
   EXPECT_GT(r.profiles.back().front().contacts, 0u);
 }

@@ -2,6 +2,7 @@
 // report; a rerun reuses every finished stage.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "experiment/study.h"
@@ -71,6 +72,9 @@ TEST(FaultStudy, NormalFaultRunsAndReportsASubsidence) {
   ExperimentConfig c = tiny_study(t.str());
   c.fault.sense = "normal";
   c.fault.throw_m = 0.004;
+  // slow enough for the hanging wall's sand to follow the block down (at the reverse case's
+  // 0.05 m/s the surface of this 24 mm bed lags the block by about a disk)
+  c.fault.speed_m_s = 0.02;
   const StageContext base = study_context(t.str());
   const StudyResult r = run_study(c, base);
   ASSERT_EQ(r.faults.size(), 1u);
@@ -80,7 +84,8 @@ TEST(FaultStudy, NormalFaultRunsAndReportsASubsidence) {
   const RunAnalysis& a = r.analysis.runs[0];
   EXPECT_TRUE(a.windows.geometry.normal);
   // the hanging wall's surface went down by about the throw
-  EXPECT_LT(a.final_windows.plateau.level_m, -0.5 * 0.004);
+  EXPECT_LT(a.final_windows.plateau.level_m, -0.5 * 0.004) << a.final_windows.plateau.level_m;
+  std::printf("  plateau level %.2f mm for a 4 mm throw\n", a.final_windows.plateau.level_m * 1e3);
   EXPECT_TRUE(a.final_windows.plateau.reached) << a.final_windows.plateau.reason;
   EXPECT_TRUE(a.final_windows.far_field.reached) << a.final_windows.far_field.reason;
   EXPECT_LT(a.final_metrics.plateau_uplift_m, 0.0);
