@@ -110,7 +110,7 @@ void register_analyze(CLI::App& app) {
     StudyResult r;
     r.analysis = s;
     const std::string gdir = layout::stage_dir(cfg.output.dir, layout::kGenerate);
-    if (generate_finished(gdir)) r.generate = read_generate_result(cfg, gdir);
+    if (auto g = finished_generate(gdir, "")) r.generate = *g;
     for (const RunAnalysis& a : s.runs) r.faults.push_back(read_fault_result(a.dir));
     std::printf("summary: %s/analyze/summary.json\nreport: %s\n", cfg.output.dir.c_str(),
                 write_study_report(cfg, r).c_str());

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <numbers>
 #include <sstream>
+#include <fmt/format.h>
 #include <fmt/printf.h>
 
 #include "analysis/bulk.h"
@@ -15,7 +16,10 @@
 #include "engine/profile.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
+#include "config/experiment_toml.h"
 #include "experiment/consolidate.h"
+#include "experiment/done.h"
+#include "experiment/records.h"
 #include "experiment/bed.h"
 #include "experiment/generate.h"
 #include "experiment/layout.h"
@@ -25,6 +29,105 @@
 #include "io/measured_data.h"
 #include "output/json.h"
 #include "output/plot.h"
+
+// The calibration stage's records (io/record.h), each described once.
+namespace scarp {
+namespace {
+// A finished pair's consolidation, as pair_result.csv gives it (settlements in mm, so that a
+// pair read back gives the numbers a fresh one gives, bit for bit).
+struct PairRecord {
+  std::vector<double> g_level, settlement_mm, steps, seconds, settlement_marker_mm;
+};
+}  // namespace
+}  // namespace scarp
+
+template <>
+struct scarp::record::Fields<scarp::PairRecord> {
+  static constexpr const char* name = "calibrate-pair";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("g_level", r.g_level);
+    f("settlement_mm", r.settlement_mm);
+    f("steps", r.steps);
+    f("seconds", r.seconds);
+    f("settlement_marker_mm", r.settlement_marker_mm);
+  }
+};
+template <>
+struct scarp::record::Fields<scarp::AnalyticCalibration> {
+  static constexpr const char* name = "calibrate-analytic";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("phi_deg", r.phi_deg);
+    f("K0_eq8", r.K0_eq8);
+    f("nu_eq9", r.nu_eq9);
+    f("kn_over_ks_eq7", r.kn_over_ks_eq7);
+    f("kn_over_ks_used", r.kn_over_ks_used);
+    f("nu_used", r.nu_used);
+    f("K0_used", r.K0_used);
+    f("mean_radius_m", r.mean_radius_m);
+    f("coordination", r.coordination);
+    f("area_per_disk_m2", r.area_per_disk_m2);
+    f("contact_kn_N_m", r.contact_kn_N_m);
+    f("E_kPa", r.E_kPa);
+    f("G_kPa", r.G_kPa);
+    f("M_eq1_kPa", r.M_eq1_kPa);
+    f("M_eq10_kPa", r.M_eq10_kPa);
+    f("sigma_ref_kPa", r.sigma_ref_kPa);
+    f("M_eq2_ref_kPa", r.M_eq2_ref_kPa);
+    f("lines", r.lines);
+  }
+};
+template <>
+struct scarp::record::Fields<scarp::analysis::Eq2Fit> {
+  static constexpr const char* name = "eq2-fit";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("ok", r.ok);
+    f("B_kPa", r.B_kPa);
+    f("m", r.m);
+    f("rms_m", r.rms_m);
+  }
+};
+template <>
+struct scarp::record::Fields<scarp::CalibrationPair> {
+  static constexpr const char* name = "calibration-pair";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("kn0_N_m", r.kn0_N_m);
+    f("m", r.m);
+    f("kn0_sweep", r.kn0_sweep);
+    f("m_sweep", r.m_sweep);
+    f("dir", r.dir);
+    f("g_levels", r.g_levels);
+    f("settlement_m", r.settlement_m);
+    f("settlement_marker_m", r.settlement_marker_m);
+    f("steps", r.steps);
+    f("seconds", r.seconds);
+    f("reused", r.reused);
+    f("error", r.error);
+    f("marker_error", r.marker_error);
+  }
+};
+template <>
+struct scarp::record::Fields<scarp::CalibrateResult> {
+  static constexpr const char* name = "calibrate-result";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("analytic", r.analytic);
+    f("measured_source", r.measured_source);
+    f("measured_g", r.measured_g);
+    f("measured_settlement_m", r.measured_settlement_m);
+    f("fit", r.fit);
+    f("gamma_kN_m3", r.gamma_kN_m3);
+    f("height_m", r.height_m);
+    f("column_width_m", r.column_width_m);
+    f("pairs", r.pairs);
+    f("best", r.best);
+    f("best_by_marker", r.best_by_marker);
+    f("seconds", r.seconds);
+  }
+};
 
 namespace scarp {
 
@@ -111,46 +214,53 @@ std::vector<CalibrationPair> calibration_pairs(const CalibrationConfig& cal) {
 
 namespace {
 
-// A finished pair's result, if its file is there and made for these g-levels.
-bool read_pair_result(const std::string& path, const std::vector<double>& g_levels,
-                      CalibrationPair& p) {
-  if (!std::filesystem::exists(path)) return false;
-  try {
-    const CsvTable t = read_csv(path, {"g_level", "settlement_mm", "steps", "seconds"});
-    const std::vector<double> g = t.values("g_level");
-    if (g != g_levels) return false;
-    p.g_levels = g;
-    p.settlement_m.clear();
-    for (double s : t.values("settlement_mm")) p.settlement_m.push_back(s * 1e-3);
-    p.settlement_marker_m.clear();
-    if (std::find(t.columns.begin(), t.columns.end(), "settlement_marker_mm") != t.columns.end())
-      for (double s : t.values("settlement_marker_mm")) p.settlement_marker_m.push_back(s * 1e-3);
-    p.steps = 0;
-    p.seconds = 0;
-    for (double s : t.values("steps")) p.steps += static_cast<long>(s);
-    for (double s : t.values("seconds")) p.seconds += s;
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
+constexpr const char* kStage = "calibrate";
+constexpr const char* kPairStage = "calibrate-pair";
+
+// What a pair's consolidation depends on: the bed, the consolidation's settings, the
+// calibration's column and the pair (not what it is compared with: the measured curve).
+std::string pair_fingerprint(const ExperimentConfig& c, const CalibrationPair& p) {
+  ExperimentConfig k = c;
+  k.calibration = CalibrationConfig{};
+  k.calibration.column_width_m = c.calibration.column_width_m;
+  return stage_fingerprint(k, Stage::Consolidate) + fmt::format(" kn0 {} m {}", p.kn0_N_m, p.m);
 }
 
-void write_pair_result(const std::string& path, const ConsolidateResult& r) {
-  std::vector<double> g, s, st, sec, mk;
+// The pair's numbers from its record (mm to m as they were read from pair_result.csv).
+void fill_pair(const PairRecord& q, CalibrationPair& p) {
+  p.g_levels = q.g_level;
+  p.settlement_m.clear();
+  for (double s : q.settlement_mm) p.settlement_m.push_back(s * 1e-3);
+  p.settlement_marker_m.clear();
+  for (double s : q.settlement_marker_mm) p.settlement_marker_m.push_back(s * 1e-3);
+  p.steps = 0;
+  p.seconds = 0;
+  for (double s : q.steps) p.steps += static_cast<long>(s);
+  for (double s : q.seconds) p.seconds += s;
+}
+
+// Writes pair_result.csv (for the reader) and the pair's done-manifest (for a rerun).
+PairRecord pair_record(const ConsolidateResult& r) {
+  PairRecord q;
   bool markers = true;
   for (const LevelResult& L : r.levels) {
-    g.push_back(L.g_level);
-    s.push_back(L.settlement_m * 1e3);
-    st.push_back(static_cast<double>(L.steps));
-    sec.push_back(L.seconds);
-    mk.push_back(L.settlement_marker_m * 1e3);
+    q.g_level.push_back(L.g_level);
+    q.settlement_mm.push_back(L.settlement_m * 1e3);
+    q.steps.push_back(static_cast<double>(L.steps));
+    q.seconds.push_back(L.seconds);
+    q.settlement_marker_mm.push_back(L.settlement_marker_m * 1e3);
     markers = markers && std::isfinite(L.settlement_marker_m);
   }
-  if (markers)
+  if (!markers) q.settlement_marker_mm.clear();
+  return q;
+}
+void write_pair_result(const std::string& path, const PairRecord& q) {
+  if (!q.settlement_marker_mm.empty())
     write_csv(path, {"g_level", "settlement_mm", "steps", "seconds", "settlement_marker_mm"},
-              {g, s, st, sec, mk});
+              {q.g_level, q.settlement_mm, q.steps, q.seconds, q.settlement_marker_mm});
   else
-    write_csv(path, {"g_level", "settlement_mm", "steps", "seconds"}, {g, s, st, sec});
+    write_csv(path, {"g_level", "settlement_mm", "steps", "seconds"},
+              {q.g_level, q.settlement_mm, q.steps, q.seconds});
 }
 
 // The DEM curve at the measured g-levels after the reference (inside its range).
@@ -337,11 +447,12 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
     CalibrationPair& p = r.pairs[k];
     StageContext pc = ctx;
     pc.dir = ctx.dir + "/" + p.dir;
-    const std::string result = pc.dir + "/pair_result.csv";
     const std::string what = "pair " + std::to_string(k + 1) + "/" +
                              std::to_string(r.pairs.size()) + ": Kn0 " + kn0_text(p.kn0_N_m) +
                              ", m " + g_label(p.m);
-    if (read_pair_result(result, G, p)) {
+    const std::string pfp = pair_fingerprint(c, p);
+    if (const auto done = finished_result<PairRecord>(pc.dir, kPairStage, pfp)) {
+      fill_pair(*done, p);
       p.reused = true;
       ctx.event("calibrate", what + ": finished earlier, read back");
     } else {
@@ -359,11 +470,12 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
       co.figures = false;
       co.particles = false;
       co.stage = "calibrate " + p.dir.substr(6);
-      const ConsolidateResult cr = run_consolidate(c, pc, co);
-      write_pair_result(result, cr);
-      if (!read_pair_result(result, G, p)) throw RunError(result + ": cannot read back");
+      const PairRecord q = pair_record(run_consolidate(c, pc, co));
+      write_pair_result(pc.dir + "/pair_result.csv", q);
+      write_stage_done(pc.dir, kPairStage, pfp, q);
+      fill_pair(q, p);
       p.seconds = 0;
-      for (const LevelResult& L : cr.levels) p.seconds += L.seconds;
+      for (double sec : q.seconds) p.seconds += sec;
     }
     p.error = compare(p.g_levels, p.settlement_m, r.measured_g, r.measured_settlement_m, g0);
     p.marker_error =
@@ -496,9 +608,15 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
   j.set("wall_time_s", r.seconds);
   j.set("threads", c.threads);
   write_json(ctx.dir + "/summary.json", j);
+  write_stage_done(ctx.dir, kStage, stage_fingerprint(c, Stage::Consolidate), r);
   ctx.event("calibrate", "best: Kn0 " + kn0_text(b.kn0_N_m) + ", m " + g_label(b.m) + ", RMS " +
                              fmt("%.4f", b.error.rms_mm) + " mm");
   return r;
+}
+
+std::optional<CalibrateResult> finished_calibrate(const std::string& dir,
+                                                  const std::string& fingerprint) {
+  return finished_result<CalibrateResult>(dir, kStage, fingerprint);
 }
 
 }  // namespace scarp

@@ -30,6 +30,7 @@
 // middle of the bed, between two walls (consolidate.h cut_column); the summary says so.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,12 @@ struct CalibrateOptions {
 
 CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
                               const CalibrateOptions& o = {});
+
+// The result of the finished calibration in `dir` (its done-manifest) when made by
+// `fingerprint` (stage_fingerprint(c, Stage::Consolidate): the bed, its consolidation and the
+// calibration settings; any when empty), else nullopt.
+std::optional<CalibrateResult> finished_calibrate(const std::string& dir,
+                                                  const std::string& fingerprint);
 
 // The sweeps' pairs in order (Kn0 sweep, then m sweep), each pair once.
 std::vector<CalibrationPair> calibration_pairs(const CalibrationConfig& cal);

@@ -16,6 +16,8 @@
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/bed.h"
+#include "experiment/done.h"
+#include "experiment/records.h"
 #include "experiment/generate.h"
 #include "experiment/layout.h"
 #include "experiment/outputs.h"
@@ -23,6 +25,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/progress.h"
+#include "io/record.h"
 #include "output/json.h"
 #include "output/plot.h"
 
@@ -120,75 +123,9 @@ namespace {
 using analysis::kNaN;
 using analysis::StressSample;
 
-// ----- checkpoint payload: text header, then the World state -----
+constexpr const char* kStage = "consolidate";
 
-constexpr const char* kPayloadTag = "consolidate-checkpoint = 2";
-
-std::vector<double> fields(const LevelResult& r) {
-  return {r.g_level,       r.surface_m,        r.settlement_m,     r.measured_m,
-          r.sigma_mid_kPa, r.M_kPa,            r.M_sigma_kPa,      r.M_eq2_kPa,
-          r.M_secant_kPa,  r.K0,               r.stress_error_rel, r.stress_error_kPa,
-          r.unit_weight_kN_m3, r.solid_fraction, r.ratio,          static_cast<double>(r.steps),
-          r.seconds,       r.marker_y_m,       r.settlement_marker_m, r.M_marker_kPa,
-          r.rest_change_m};
-}
-constexpr std::size_t kRecordFields = 21;
-
-LevelResult from_fields(const std::vector<double>& f) {
-  LevelResult r;
-  r.g_level = f[0], r.surface_m = f[1], r.settlement_m = f[2], r.measured_m = f[3];
-  r.sigma_mid_kPa = f[4], r.M_kPa = f[5], r.M_sigma_kPa = f[6], r.M_eq2_kPa = f[7];
-  r.M_secant_kPa = f[8], r.K0 = f[9], r.stress_error_rel = f[10], r.stress_error_kPa = f[11];
-  r.unit_weight_kN_m3 = f[12], r.solid_fraction = f[13], r.ratio = f[14];
-  r.steps = static_cast<long>(f[15]);
-  r.seconds = f[16];
-  r.marker_y_m = f[17];
-  r.settlement_marker_m = f[18];
-  r.M_marker_kPa = f[19];
-  r.rest_change_m = f[20];
-  return r;
-}
-
-std::vector<double> fields(const StressSample& s) {
-  return {s.y_m, s.depth_m, s.sigma_v_kPa, s.sigma_h_kPa, s.tau_kPa, s.K0, s.geostatic_kPa,
-          static_cast<double>(s.contacts)};
-}
-constexpr std::size_t kSampleFields = 8;
-
-StressSample sample_from(const std::vector<double>& f) {
-  StressSample s;
-  s.y_m = f[0], s.depth_m = f[1], s.sigma_v_kPa = f[2], s.sigma_h_kPa = f[3], s.tau_kPa = f[4];
-  s.K0 = f[5], s.geostatic_kPa = f[6];
-  s.contacts = static_cast<std::size_t>(f[7]);
-  return s;
-}
-
-void put_numbers(std::ostream& o, const std::vector<double>& v) {
-  char buf[40];
-  for (double x : v) {
-    auto [p, ec] = std::to_chars(buf, buf + sizeof buf, x);  // shortest round trip; "nan"
-    (void)ec;
-    o << ' ';
-    o.write(buf, p - buf);
-  }
-  o << '\n';
-}
-
-std::vector<double> get_numbers(const std::string& line, std::size_t expect,
-                                const std::string& where) {
-  std::istringstream in(line);
-  std::vector<double> v;
-  std::string tok;
-  while (in >> tok) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);  // reads nan and inf too
-    if (end != tok.c_str() + tok.size()) throw RunError(where + ": malformed number '" + tok + "'");
-    v.push_back(x);
-  }
-  if (v.size() != expect) throw RunError(where + ": malformed record");
-  return v;
-}
-
+// The stage's progress, saved in the checkpoint in front of the World state.
 struct LevelState {
   std::size_t next_level = 0;
   bool started = false;
@@ -202,65 +139,87 @@ struct LevelState {
   std::vector<std::vector<StressSample>> profiles;
 };
 
-std::string encode(const LevelState& p, const World& w) {
-  std::ostringstream o;
-  o.precision(17);
-  o << kPayloadTag << "\nnext_level = " << p.next_level << "\nstarted = " << (p.started ? 1 : 0)
-    << "\nlevel_start_step = " << p.level_start_step << "\nlevel_seconds = " << p.level_seconds
-    << "\ncolumn_removed = " << p.column_removed << "\ncolumn_servo_steps = "
-    << p.column_servo_steps << "\ncolumn_target_N = " << p.column_target_N
-    << "\nrest_window_steps = " << p.rest_window_steps;
-  put_numbers(o << "\nrest_last =", {p.rest_last});
-  o << "records = " << p.records.size() << "\n";
-  for (std::size_t k = 0; k < p.records.size(); ++k) {
-    o << "rec";
-    put_numbers(o, fields(p.records[k]));
-    o << "samples = " << p.profiles[k].size() << "\n";
-    for (const StressSample& s : p.profiles[k]) {
-      o << "smp";
-      put_numbers(o, fields(s));
-    }
-  }
-  o << "end\n";
-  w.save_state(o);
-  return o.str();
-}
+}  // namespace
+}  // namespace scarp
 
-LevelState decode(const std::string& payload, World& w, const std::string& where) {
-  std::istringstream in(payload);
-  LevelState p;
-  std::string line;
-  auto next = [&](const std::string& key) {
-    if (!std::getline(in, line) || line.rfind(key, 0) != 0)
-      throw RunError(where + ": consolidate checkpoint is malformed (expected '" + key + "')");
-    return line.substr(key.size());
-  };
-  next(kPayloadTag);
-  try {
-    p.next_level = std::stoul(next("next_level = "));
-    p.started = std::stoi(next("started = ")) != 0;
-    p.level_start_step = std::stol(next("level_start_step = "));
-    p.level_seconds = std::stod(next("level_seconds = "));
-    p.column_removed = std::stol(next("column_removed = "));
-    p.column_servo_steps = std::stol(next("column_servo_steps = "));
-    p.column_target_N = std::stod(next("column_target_N = "));
-    p.rest_window_steps = std::stol(next("rest_window_steps = "));
-    p.rest_last = get_numbers(next("rest_last ="), 1, where)[0];
-    const std::size_t n = std::stoul(next("records = "));
-    for (std::size_t k = 0; k < n; ++k) {
-      p.records.push_back(from_fields(get_numbers(next("rec"), kRecordFields, where)));
-      const std::size_t m = std::stoul(next("samples = "));
-      p.profiles.emplace_back();
-      for (std::size_t q = 0; q < m; ++q)
-        p.profiles.back().push_back(sample_from(get_numbers(next("smp"), kSampleFields, where)));
-    }
-  } catch (const std::logic_error&) {
-    throw RunError(where + ": consolidate checkpoint is malformed");
+// The consolidation stage's records (io/record.h), each described once.
+template <>
+struct scarp::record::Fields<scarp::LevelResult> {
+  static constexpr const char* name = "consolidate-level";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("g_level", r.g_level);
+    f("surface_m", r.surface_m);
+    f("settlement_m", r.settlement_m);
+    f("measured_m", r.measured_m);
+    f("marker_y_m", r.marker_y_m);
+    f("settlement_marker_m", r.settlement_marker_m);
+    f("sigma_mid_kPa", r.sigma_mid_kPa);
+    f("M_kPa", r.M_kPa);
+    f("M_sigma_kPa", r.M_sigma_kPa);
+    f("M_eq2_kPa", r.M_eq2_kPa);
+    f("M_secant_kPa", r.M_secant_kPa);
+    f("M_marker_kPa", r.M_marker_kPa);
+    f("K0", r.K0);
+    f("stress_error_rel", r.stress_error_rel);
+    f("stress_error_kPa", r.stress_error_kPa);
+    f("unit_weight_kN_m3", r.unit_weight_kN_m3);
+    f("solid_fraction", r.solid_fraction);
+    f("ratio", r.ratio);
+    f("steps", r.steps);
+    f("seconds", r.seconds);
+    f("rest_change_m", r.rest_change_m);
   }
-  next("end");
-  w.load_state(in);
-  return p;
-}
+};
+template <>
+struct scarp::record::Fields<scarp::LevelState> {
+  static constexpr const char* name = "consolidate-progress";
+  static constexpr int version = 3;
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("next_level", r.next_level);
+    f("started", r.started);
+    f("level_start_step", r.level_start_step);
+    f("level_seconds", r.level_seconds);
+    f("column_removed", r.column_removed);
+    f("column_servo_steps", r.column_servo_steps);
+    f("column_target_N", r.column_target_N);
+    f("rest_window_steps", r.rest_window_steps);
+    f("rest_last", r.rest_last);
+    f("records", r.records);
+    f("profiles", r.profiles);
+  }
+};
+template <>
+struct scarp::record::Fields<scarp::ConsolidateResult> {
+  static constexpr const char* name = "consolidate-result";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("levels", r.levels);
+    f("profiles", r.profiles);
+    f("disks", r.disks);
+    f("gamma_kN_m3", r.gamma_kN_m3);
+    f("height_m", r.height_m);
+    f("eq2_B_kPa", r.eq2_B_kPa);
+    f("eq2_m", r.eq2_m);
+    f("error", r.error);
+    f("modulus_fit", r.modulus_fit);
+    f("eq2_modulus_fit", r.eq2_modulus_fit);
+    f("column_width_m", r.column_width_m);
+    f("column_x_m", r.column_x_m);
+    f("column_removed", r.column_removed);
+    f("column_target_N", r.column_target_N);
+    f("column_servo_steps", r.column_servo_steps);
+    f("stiffness", r.stiffness);
+    f("specimens", r.specimens);
+    f("final_state_hash", r.final_state_hash);
+    f("steps", r.steps);
+    f("seconds", r.seconds);
+  }
+};
+
+namespace scarp {
+namespace {
 
 // ----- measurements -----
 
@@ -618,7 +577,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   LevelState p;
   World w;
   if (auto payload = ckpt.load()) {
-    p = decode(*payload, w, where);
+    p = resume_from<LevelState>(*payload, w, ctx.dir + "/consolidate.ckpt", kStage);
     if (p.records.size() != p.next_level || p.next_level > cc.g_levels.size())
       throw RunError(where + ": consolidate checkpoint does not match consolidation.g_levels");
     for (std::size_t k = 0; k < p.records.size(); ++k)
@@ -665,7 +624,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   auto save_now = [&](bool force) {
     ckpt.maybe([&] {
       p.level_seconds = wall_seconds() - level_t0;
-      return encode(p, w);
+      return checkpoint_payload(p, w);
     }, w.step_count(), force);
   };
   auto save = [&](long) { save_now(false); };
@@ -818,10 +777,19 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
                  " disks), marker layers");
   r.seconds = wall_seconds() - t0;
   write_summary(ctx.dir + "/summary.json", c, r, spath, K0_eq8);
+  // the experiment's own consolidation (not a calibration point, a column or another bed)
+  // says it is finished, for the study to reuse
+  if (!o.stiffness && o.column_width_m <= 0 && o.specimen_path.empty())
+    write_stage_done(ctx.dir, kStage, stage_fingerprint(c, Stage::Consolidate), r);
   ckpt.remove();
   profiler.finish();
   ctx.event(o.stage, "done");
   return r;
+}
+
+std::optional<ConsolidateResult> finished_consolidate(const std::string& dir,
+                                                      const std::string& fingerprint) {
+  return finished_result<ConsolidateResult>(dir, kStage, fingerprint);
 }
 
 }  // namespace scarp

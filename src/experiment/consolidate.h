@@ -138,6 +138,12 @@ struct ConsolidateResult {
   double seconds = 0;       // wall time of this run (a resumed run counts its own part)
 };
 
+// The result of the finished consolidation in `dir` (its done-manifest, written by a run as the
+// experiment's own consolidation: no stiffness, column or bed of the options') when made by
+// `fingerprint` (stage_fingerprint(c, Stage::Consolidate); any when empty), else nullopt.
+std::optional<ConsolidateResult> finished_consolidate(const std::string& dir,
+                                                      const std::string& fingerprint);
+
 ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
                                   const ConsolidateOptions& o = {});
 

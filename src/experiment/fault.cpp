@@ -21,6 +21,7 @@
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
 #include "experiment/container.h"
+#include "experiment/done.h"
 #include "experiment/bed.h"
 #include "experiment/layout.h"
 #include "experiment/outputs.h"
@@ -28,6 +29,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/progress.h"
+#include "io/record.h"
 #include "io/run_log.h"
 #include "output/json.h"
 #include "output/vtk.h"
@@ -130,17 +132,7 @@ std::string find_fault_bed(const std::string& root, double g) {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
-}
-
-double parse_double(const std::string& s) {
-  if (s == "nan" || s == "-nan") return std::nan("");
-  return std::stod(s);
-}
+std::string num(double v) { return fmt::format("{}", v); }
 
 // The stage's progress, saved in the checkpoint in front of the World state.
 struct FaultProgress {
@@ -156,92 +148,92 @@ struct FaultProgress {
   std::vector<FaultCapture> captures;  // done so far
 };
 
-std::string encode_progress(const FaultProgress& p) {
-  std::ostringstream o;
-  o << "fault-progress 1\n";
-  o << "phase " << p.phase << "\nfrom_g " << num(p.from_g) << "\nstarted " << (p.started ? 1 : 0)
-    << "\ncheck_every " << p.check_every << "\nlevel " << p.level
-    << "\nsteps_settle " << p.steps_settle
-    << "\nstart_step " << p.start_step << "\nstart_time " << num(p.start_time) << "\n";
-  o << "speed " << num(p.speed.speed_m_s) << " " << num(p.speed.inertial_number) << " "
-    << num(p.speed.mean_stress_Pa) << " " << num(p.speed.shear_rate_1_s) << " "
-    << num(p.speed.mean_diameter_m) << " " << num(p.speed.band_width_m) << " "
-    << (p.speed.automatic ? 1 : 0) << "\nlimit " << p.speed.limit << "\n";
-  for (const FaultCapture& c : p.captures) {
-    o << "capture " << num(c.target_m) << " " << num(c.throw_m) << " " << c.step << " "
-      << (c.snapshot ? 1 : 0) << " " << num(c.fx_N_per_m) << " " << num(c.fy_N_per_m) << " "
-      << c.dy_m.size();
-    for (double v : c.dy_m) o << " " << num(v);
-    o << "\n";
-  }
-  o << "end\n";
-  return o.str();
-}
+}  // namespace
+}  // namespace scarp
 
-FaultProgress decode_progress(std::istream& in, const std::string& where) {
-  FaultProgress p;
-  std::string line;
-  auto bad = [&] { return RunError(where + ": fault checkpoint is malformed"); };
-  if (!std::getline(in, line) || line != "fault-progress 1") throw bad();
-  try {
-    while (std::getline(in, line)) {
-      if (line == "end") return p;
-      std::istringstream l(line);
-      std::string key;
-      l >> key;
-      if (key == "phase") l >> p.phase;
-      else if (key == "from_g") { std::string v; l >> v; p.from_g = parse_double(v); }
-      else if (key == "started") { int v = 0; l >> v; p.started = v != 0; }
-      else if (key == "level") l >> p.level;
-      else if (key == "check_every") l >> p.check_every;
-      else if (key == "steps_settle") l >> p.steps_settle;
-      else if (key == "start_step") l >> p.start_step;
-      else if (key == "start_time") { std::string v; l >> v; p.start_time = parse_double(v); }
-      else if (key == "speed") {
-        std::string a[6];
-        int automatic = 1;
-        for (auto& s : a) l >> s;
-        l >> automatic;
-        p.speed.speed_m_s = parse_double(a[0]);
-        p.speed.inertial_number = parse_double(a[1]);
-        p.speed.mean_stress_Pa = parse_double(a[2]);
-        p.speed.shear_rate_1_s = parse_double(a[3]);
-        p.speed.mean_diameter_m = parse_double(a[4]);
-        p.speed.band_width_m = parse_double(a[5]);
-        p.speed.automatic = automatic != 0;
-      } else if (key == "limit") {
-        p.speed.limit = line.size() > 6 ? line.substr(6) : "";
-      } else if (key == "capture") {
-        FaultCapture c;
-        std::string t, h, fx, fy;
-        int snap = 0;
-        std::size_t n = 0;
-        l >> t >> h >> c.step >> snap >> fx >> fy >> n;
-        c.target_m = parse_double(t);
-        c.throw_m = parse_double(h);
-        c.snapshot = snap != 0;
-        c.fx_N_per_m = parse_double(fx);
-        c.fy_N_per_m = parse_double(fy);
-        if (n > 100000000) throw bad();
-        c.dy_m.resize(n);
-        for (double& v : c.dy_m) {
-          std::string s;
-          if (!(l >> s)) throw bad();
-          v = parse_double(s);
-        }
-        p.captures.push_back(std::move(c));
-      } else {
-        throw bad();
-      }
-      if (l.fail()) throw bad();
-    }
-  } catch (const std::invalid_argument&) {
-    throw bad();
-  } catch (const std::out_of_range&) {
-    throw bad();
+// The fault stage's records (io/record.h): the checkpoint's progress and the done-manifest's
+// result, each described once.
+template <>
+struct scarp::record::Fields<scarp::SpeedChoice> {
+  static constexpr const char* name = "fault-speed";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("speed_m_s", r.speed_m_s);
+    f("inertial_number", r.inertial_number);
+    f("mean_stress_Pa", r.mean_stress_Pa);
+    f("shear_rate_1_s", r.shear_rate_1_s);
+    f("mean_diameter_m", r.mean_diameter_m);
+    f("band_width_m", r.band_width_m);
+    f("automatic", r.automatic);
+    f("limit", r.limit);
   }
-  throw bad();
-}
+};
+template <>
+struct scarp::record::Fields<scarp::FaultCapture> {
+  static constexpr const char* name = "fault-capture";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("target_m", r.target_m);
+    f("throw_m", r.throw_m);
+    f("step", r.step);
+    f("snapshot", r.snapshot);
+    f("fx_N_per_m", r.fx_N_per_m);
+    f("fy_N_per_m", r.fy_N_per_m);
+    f("dy_m", r.dy_m);
+  }
+};
+template <>
+struct scarp::record::Fields<scarp::FaultProgress> {
+  static constexpr const char* name = "fault-progress";
+  static constexpr int version = 2;
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("phase", r.phase);
+    f("from_g", r.from_g);
+    f("level", r.level);
+    f("started", r.started);
+    f("check_every", r.check_every);
+    f("steps_settle", r.steps_settle);
+    f("start_step", r.start_step);
+    f("start_time", r.start_time);
+    f("speed", r.speed);
+    f("captures", r.captures);
+  }
+};
+// What a finished run leaves: everything but where it is (dir) and how this call went
+// (skipped, resumed); the fingerprint is the manifest's.
+template <>
+struct scarp::record::Fields<scarp::FaultResult> {
+  static constexpr const char* name = "fault-result";
+  static constexpr int version = 2;
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("g_level", r.g_level);
+    f("bed", r.bed);
+    f("dip_deg", r.dip_deg);
+    f("sense", r.sense);
+    f("final_throw_m", r.final_throw_m);
+    f("block_dx_m", r.block_dx_m);
+    f("block_dy_m", r.block_dy_m);
+    f("disks", r.disks);
+    f("steps_settle", r.steps_settle);
+    f("steps_fault", r.steps_fault);
+    f("start_step", r.start_step);
+    f("end_step", r.end_step);
+    f("simulated_time_s", r.simulated_time_s);
+    f("seconds", r.seconds);
+    f("check_every", r.check_every);
+    f("state_hash", r.state_hash);
+    f("speed", r.speed);
+    f("scan_x_m", r.scan_x_m);
+    f("captures", r.captures);
+  }
+};
+
+namespace scarp {
+namespace {
+
+constexpr const char* kStage = "fault";
 
 double current_throw(const World& w, double uy) {
   double dx = 0, dy = 0;
@@ -269,29 +261,6 @@ void write_markers(const std::string& path, const World& w0, const World& w) {
   }
   write_csv(path, {"id", "marker_layer", "x0_mm", "y0_mm", "x_mm", "y_mm", "r_mm"},
             {id, tag, x0, y0, x, y, r});
-}
-
-void write_done(const std::string& path, const FaultResult& r) {
-  std::ostringstream o;
-  o << kv_line("format", 1L) << kv_line("g_level", r.g_level) << kv_line("bed", r.bed)
-    << kv_line("dip_deg", r.dip_deg) << kv_line("sense", r.sense)
-    << kv_line("final_throw_m", r.final_throw_m) << kv_line("block_dx_m", r.block_dx_m)
-    << kv_line("block_dy_m", r.block_dy_m) << kv_line("disks", r.disks)
-    << kv_line("steps_settle", r.steps_settle) << kv_line("steps_fault", r.steps_fault)
-    << kv_line("start_step", r.start_step) << kv_line("end_step", r.end_step)
-    << kv_line("simulated_time_s", r.simulated_time_s) << kv_line("seconds", r.seconds)
-    << kv_line("check_every", r.check_every)
-    << kv_line("state_hash", std::to_string(r.state_hash))
-    << kv_line("fingerprint", r.fingerprint)
-    << kv_line("speed_m_s", r.speed.speed_m_s)
-    << kv_line("inertial_number", r.speed.inertial_number)
-    << kv_line("mean_stress_Pa", r.speed.mean_stress_Pa)
-    << kv_line("shear_rate_1_s", r.speed.shear_rate_1_s)
-    << kv_line("mean_diameter_m", r.speed.mean_diameter_m)
-    << kv_line("band_width_m", r.speed.band_width_m)
-    << kv_line("speed_automatic", static_cast<long>(r.speed.automatic ? 1 : 0))
-    << kv_line("speed_limit", r.speed.limit) << kv_line("captures", static_cast<long>(r.captures.size()));
-  write_file_atomic(path, o.str());
 }
 
 void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
@@ -374,69 +343,16 @@ SpecimenInfo fault_specimen_info(const ExperimentConfig& c, const std::string& s
 }  // namespace
 
 bool fault_finished(const std::string& dir, const std::string& fp) {
-  if (!(fs::exists(dir + "/" + layout::kFaultDone) && fs::exists(dir + "/" + layout::kFinalSpecimen) &&
-        fs::exists(dir + "/" + layout::kProfiles)))
-    return false;
-  if (fp.empty()) return true;
-  try {
-    const std::string made_by = read_fault_result(dir).fingerprint;
-    return made_by.empty() || made_by == fp;
-  } catch (const InputError&) {
-    return false;
-  }
+  return finished_result<FaultResult>(dir, kStage, fp).has_value();
 }
 
 FaultResult read_fault_result(const std::string& dir) {
-  const std::string path = dir + "/" + layout::kFaultDone;
-  if (!fs::exists(path)) throw InputError(dir + ": no finished fault run (no fault.done)");
-  std::istringstream in(read_file(path));
-  std::map<std::string, std::string> kv;
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 3);
-  }
-  FaultResult r;
+  std::optional<record::Done<FaultResult>> d = read_stage_done<FaultResult>(dir, kStage);
+  if (!d) throw InputError(dir + ": no finished fault run (no " + layout::kDone + ")");
+  FaultResult r = std::move(d->result);
   r.dir = dir;
   r.skipped = true;
-  auto d = [&](const char* k) {
-    const auto it = kv.find(k);
-    if (it == kv.end()) throw InputError(path + ": missing '" + std::string(k) + "'");
-    try {
-      return parse_double(it->second);
-    } catch (const std::exception&) {
-      throw InputError(path + ": malformed value of '" + std::string(k) + "'");
-    }
-  };
-  auto s = [&](const char* k) {
-    const auto it = kv.find(k);
-    return it == kv.end() ? std::string() : it->second;
-  };
-  r.g_level = d("g_level");
-  r.bed = s("bed");
-  r.dip_deg = d("dip_deg");
-  r.sense = s("sense");
-  r.final_throw_m = d("final_throw_m");
-  r.block_dx_m = d("block_dx_m");
-  r.block_dy_m = d("block_dy_m");
-  r.disks = static_cast<long>(d("disks"));
-  r.steps_settle = static_cast<long>(d("steps_settle"));
-  r.steps_fault = static_cast<long>(d("steps_fault"));
-  r.start_step = static_cast<long>(d("start_step"));
-  r.end_step = static_cast<long>(d("end_step"));
-  r.simulated_time_s = d("simulated_time_s");
-  r.seconds = d("seconds");
-  r.check_every = static_cast<long>(d("check_every"));
-  r.state_hash = std::stoull(s("state_hash").empty() ? "0" : s("state_hash"));
-  r.speed.speed_m_s = d("speed_m_s");
-  r.speed.inertial_number = d("inertial_number");
-  r.speed.mean_stress_Pa = d("mean_stress_Pa");
-  r.speed.shear_rate_1_s = d("shear_rate_1_s");
-  r.speed.mean_diameter_m = d("mean_diameter_m");
-  r.speed.band_width_m = d("band_width_m");
-  r.speed.automatic = d("speed_automatic") != 0;
-  r.speed.limit = s("speed_limit");
-  r.fingerprint = s("fingerprint");
+  r.fingerprint = d->header.fingerprint;
   return r;
 }
 
@@ -451,9 +367,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     ctx.event(stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
     return r;
   }
-  const std::string done_path = ctx.dir + "/" + layout::kFaultDone;
-  if (fs::exists(done_path)) {  // another experiment's run, or a forced rerun
-    fs::remove(done_path);
+  if (forget_stage_done(ctx.dir)) {  // another experiment's run, or a forced rerun
     ctx.event(stage, "the finished run in " + ctx.dir + " is not this experiment's: rerunning");
   }
   const DepthStiffness law = depth_stiffness_from(c.contact);
@@ -476,13 +390,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   World w;
   FaultProgress p;
   if (auto payload = ckpt.load()) {
-    std::istringstream in(*payload);
-    p = decode_progress(in, ctx.dir);
-    try {
-      w.load_state(in);
-    } catch (const std::exception& e) {
-      throw RunError(ctx.dir + ": fault checkpoint: " + e.what());
-    }
+    p = resume_from<FaultProgress>(*payload, w, ctx.dir + "/fault.ckpt", kStage);
     r.resumed = true;
     ctx.event(stage, "resumed at step " + std::to_string(w.step_count()) + ", phase " +
                          std::to_string(p.phase) + ", " + std::to_string(p.captures.size()) +
@@ -521,12 +429,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   GuardLimits guards = guard_box(c.specimen.box_left_m - slip, c.specimen.box_right_m + slip,
                                  -slip, wall_top + slip);
 
-  auto payload_of = [&] {
-    std::ostringstream out;
-    out << encode_progress(p);
-    w.save_state(out);
-    return out.str();
-  };
+  auto payload_of = [&] { return checkpoint_payload(p, w); };
 
   // ----- phase 1: the bed to N g -----
   if (p.phase == 1) {
@@ -688,7 +591,7 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   save_specimen(ctx.dir + "/" + layout::kFinalSpecimen, w, fault_specimen_info(c, stage, fp, N, w));
   r.seconds = wall_seconds() - t0;
   write_fault_summary(c, r);
-  write_done(done_path, r);
+  write_stage_done(ctx.dir, kStage, fp, r);
   ckpt.remove();
   if (ctx.profile) ctx.profile->add("outputs (files, figures)", wall_seconds() - t_outputs);
   prof.finish();

@@ -31,7 +31,7 @@
 //   reaction.csv                  throw_mm, fx_N_per_m, fy_N_per_m (force of the sand on the block)
 //   markers_<throw>.csv           the marker disks at every capture (and markers_0mm.csv)
 //   particles_<throw>.{vtp,csv}   at the snapshot throws (and particles_0mm), particles.pvd
-//   summary.json, fault.done      what was done (fault.done: the same facts as key = value lines)
+//   summary.json, stage.done      what was done (stage.done: the done-manifest, experiment/done.h)
 #pragma once
 
 #include <cstdint>
@@ -127,12 +127,11 @@ std::string find_fault_bed(const std::string& root, double g_level);
 
 FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const StageContext& ctx);
 
-// The result of a finished run read back from its fault.done (skipped = true); InputError if
-// the folder holds no finished run.
+// The result of a finished run read back from its done-manifest (skipped = true; the
+// fingerprint is the manifest's); InputError if the folder holds no finished run.
 FaultResult read_fault_result(const std::string& dir);
-// The folder holds a finished run (fault.done, specimen.scarp, profiles.csv) and, when
-// `fingerprint` is given, one made by that experiment (a run without a recorded fingerprint
-// counts as the same).
+// The folder holds a finished run (its done-manifest, readable by this scarp) made by the
+// experiment with this stage fingerprint (by any, when empty).
 bool fault_finished(const std::string& dir, const std::string& fingerprint = "");
 
 }  // namespace scarp

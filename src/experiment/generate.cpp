@@ -17,10 +17,12 @@
 #include "experiment/bed_measure.h"
 #include "experiment/bed.h"
 #include "experiment/container.h"
+#include "experiment/done.h"
 #include "experiment/layout.h"
 #include "experiment/outputs.h"
 #include "experiment/specimen.h"
 #include "io/progress.h"
+#include "io/record.h"
 
 namespace scarp {
 
@@ -115,28 +117,51 @@ void place_layer(World& w, const BallMaterial& mat, const std::vector<double>& r
 
 namespace {
 
-// The stage's progress, saved on one line in front of the World state in its checkpoint.
+constexpr const char* kStage = "generate";
+
+// The stage's progress, saved in front of the World state in its checkpoint.
 struct GenerateProgress {
   int phase = 1;           // 1: the deposit settles; 2: the trimmed bed; 3: at the target weight
   long landed = -1;        // GenerateResult::steps_to_landing
   long deposit_steps = 0;  // GenerateResult::steps_deposit
 };
 
-std::string progress_line(const GenerateProgress& p) {
-  return "phase = " + std::to_string(p.phase) + " landed = " + std::to_string(p.landed) +
-         " deposit = " + std::to_string(p.deposit_steps) + "\n";
-}
+}  // namespace
+}  // namespace scarp
 
-GenerateProgress read_progress_line(const std::string& line, const std::string& dir) {
-  GenerateProgress p;
-  std::istringstream head(line);
-  std::string k1, e1, k2, e2, k3, e3;
-  if (!(head >> k1 >> e1 >> p.phase >> k2 >> e2 >> p.landed >> k3 >> e3 >> p.deposit_steps) ||
-      k1 != "phase" || k2 != "landed" || k3 != "deposit" || e1 != "=" || e2 != "=" || e3 != "=")
-    throw RunError(dir + "/generate.ckpt: not a checkpoint of this scarp's generate stage "
-                   "(an older scarp's, or damaged); delete it to generate the bed from the start");
-  return p;
-}
+// The generation stage's records (io/record.h), each described once.
+template <>
+struct scarp::record::Fields<scarp::GenerateProgress> {
+  static constexpr const char* name = "generate-progress";
+  static constexpr int version = 2;
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("phase", r.phase);
+    f("landed", r.landed);
+    f("deposit_steps", r.deposit_steps);
+  }
+};
+// All but the specimen's path, which is the folder's (it may have moved since).
+template <>
+struct scarp::record::Fields<scarp::GenerateResult> {
+  static constexpr const char* name = "generate-result";
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("disks", r.disks);
+    f("solid_fraction", r.solid_fraction);
+    f("unit_weight_kN_m3", r.unit_weight_kN_m3);
+    f("height_m", r.height_m);
+    f("coordination", r.coordination);
+    f("seconds", r.seconds);
+    f("steps", r.steps);
+    f("steps_to_landing", r.steps_to_landing);
+    f("steps_deposit", r.steps_deposit);
+    f("steps_trimmed", r.steps_trimmed);
+  }
+};
+
+namespace scarp {
+namespace {
 
 // The deposit: the container, and specimen.layers layers of disks placed without overlap,
 // with the deposition's friction and damping and the Eq. 13 stiffness.
@@ -220,11 +245,7 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   World w;
   GenerateProgress p;
   if (auto payload = ckpt.load()) {
-    std::istringstream in(*payload);
-    std::string line;
-    std::getline(in, line);
-    p = read_progress_line(line, ctx.dir);
-    w.load_state(in);
+    p = resume_from<GenerateProgress>(*payload, w, ctx.dir + "/generate.ckpt", kStage);
     w.set_threads(c.threads);
     ctx.event("generate", "resumed at step " + std::to_string(w.step_count()) + ", phase " +
                               std::to_string(p.phase));
@@ -234,7 +255,7 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
                               std::to_string(sp.layers) + " layers");
   }
   w.set_profile(prof.get());
-  auto payload = [&] { std::ostringstream o; o << progress_line(p); w.save_state(o); return o.str(); };
+  auto payload = [&] { return checkpoint_payload(p, w); };
   auto save = [&](long) { ckpt.maybe(payload, w.step_count()); };
   SettleOptions so =
       settle_options(sp, law, guard_box(sp.box_left_m, sp.box_right_m, 0.0, stack_top * 1.2 + 0.05));
@@ -280,9 +301,16 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   save_specimen(r.specimen_path, w, generated_info(c, bm));
   r.seconds = wall_seconds() - t0;
   write_generate_outputs(c, ctx.dir, w, r);
+  write_stage_done(ctx.dir, kStage, stage_fingerprint(c, Stage::Generate), r);
   ckpt.remove();
   prof.finish();
   ctx.event("generate", "done: " + std::to_string(r.disks) + " disks");
+  return r;
+}
+
+std::optional<GenerateResult> finished_generate(const std::string& dir, const std::string& fingerprint) {
+  std::optional<GenerateResult> r = finished_result<GenerateResult>(dir, kStage, fingerprint);
+  if (r) r->specimen_path = dir + "/" + layout::kSpecimen;
   return r;
 }
 

@@ -8,6 +8,7 @@
 //   bed.png/.svg     the bed coloured by marker layer
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "config/experiment.h"
@@ -35,6 +36,10 @@ struct GenerateResult {
 };
 
 GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx);
+
+// The result of the finished generate stage in `dir` (its done-manifest) when made by
+// `fingerprint` (stage_fingerprint(c, Stage::Generate); any when empty), else nullopt.
+std::optional<GenerateResult> finished_generate(const std::string& dir, const std::string& fingerprint);
 
 // Tags marker layers: disks whose centre lies within +-thickness/2 of k * spacing get tag k
 // (k = 1, 2, ...); the top marker is lowered to stay inside the bed (surface - thickness/2).

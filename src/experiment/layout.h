@@ -6,9 +6,10 @@
 //   <root>/generate/             specimen.scarp (the 1 g bed), summary.json, bed figures
 //   <root>/consolidate/          specimen_<N>g.scarp at each level, consolidation.csv, ...
 //   <root>/calibrate/            the Kn0 / m sweep (when enabled)
-//   <root>/fault-<N>g[-<tag>]/   initial.scarp, specimen.scarp, fault.done, markers_<T>.csv,
+//   <root>/fault-<N>g[-<tag>]/   initial.scarp, specimen.scarp, markers_<T>.csv,
 //                                particles_<T>.vtp, profiles.csv, analysis/
 //   <root>/analyze/              the study's comparison across g-levels
+// Each stage folder holds stage.done once the stage has finished (experiment/done.h).
 //
 // <N> is the g-level as %.6g ("80", "2.5"), <T> the throw in mm to 3 decimals with trailing
 // zeros dropped ("10mm", "2.5mm", "0mm").
@@ -25,10 +26,11 @@ inline constexpr const char* kGenerate = "generate";
 inline constexpr const char* kConsolidate = "consolidate";
 inline constexpr const char* kCalibrate = "calibrate";
 inline constexpr const char* kAnalyze = "analyze";
+// every stage folder: the done-manifest (experiment/done.h), written last when the stage finishes
+inline constexpr const char* kDone = "stage.done";
 // files inside a fault folder
 inline constexpr const char* kInitialSpecimen = "initial.scarp";  // the bed at N g, before slip
 inline constexpr const char* kFinalSpecimen = "specimen.scarp";   // after the last capture
-inline constexpr const char* kFaultDone = "fault.done";           // the done-manifest
 inline constexpr const char* kProfiles = "profiles.csv";          // surface change by capture
 inline constexpr const char* kReaction = "reaction.csv";          // force on the block
 inline constexpr const char* kRunAnalysis = "analysis";           // analyze's folder in a run

@@ -19,6 +19,12 @@ void StageContext::event(const std::string& stage, const std::string& text) cons
   if (progress) progress->note("[" + stage + "] " + text);
 }
 
+void refuse_checkpoint(const std::string& path, const std::string& stage, const std::string& why) {
+  throw RunError(path + ": not a checkpoint this scarp's " + stage +
+                 " stage can resume (an older scarp's, or damaged: " + why +
+                 "); delete it to run the stage from the start");
+}
+
 Checkpointer::Checkpointer(const StageContext& ctx, std::string stem, std::string kind)
     : ctx_(ctx), stem_(std::move(stem)), kind_(std::move(kind)), last_(wall_seconds()) {}
 

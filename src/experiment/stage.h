@@ -10,11 +10,14 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "engine/guards.h"
 #include "engine/profile.h"
 #include "engine/stiffness.h"
+#include "engine/world.h"
+#include "io/record.h"
 
 namespace scarp {
 
@@ -52,6 +55,31 @@ class Checkpointer {
   std::string stem_, kind_;
   double last_ = -1e300;
 };
+
+// A checkpoint's payload: the stage's progress record (io/record.h), then the World state.
+template <record::Described P>
+std::string checkpoint_payload(const P& progress, const World& w) {
+  std::ostringstream o;
+  o << record::to_text(progress);
+  w.save_state(o);
+  return o.str();
+}
+
+// The progress record and the World of a payload read back.  A payload this scarp cannot read
+// (an older scarp's record, or a damaged one) is refused by name, with what to do: RunError.
+void refuse_checkpoint(const std::string& path, const std::string& stage, const std::string& why);
+template <record::Described P>
+P resume_from(const std::string& payload, World& w, const std::string& path, const std::string& stage) {
+  std::istringstream in(payload);
+  P p;
+  try {
+    p = record::from_text<P>(in, "its progress record");
+    w.load_state(in);
+  } catch (const std::exception& e) {
+    refuse_checkpoint(path, stage, e.what());
+  }
+  return p;
+}
 
 // The --profile table of one stage; a no-op when the context has no profile.  It clears the
 // profile when the stage starts, and finish() prints the table with the stage's wall time and

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <vector>
 
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
@@ -24,20 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A stage folder the study finished records the fingerprint of what it depends on (the whole
-// experiment, or stage_fingerprint for the bed's two stages); a finished stage is reused only
-// when that matches (or when none is recorded: the stage was run on its own).
-const char* kStageFingerprint = "/study.fingerprint";
-bool same_experiment(const std::string& dir, const std::string& fp) {
-  if (!fs::exists(dir + kStageFingerprint)) return true;
-  std::string s = read_file(dir + kStageFingerprint);
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-  return s == fp;
-}
-void mark_done(const std::string& dir, const std::string& fp) {
-  write_file_atomic(dir + kStageFingerprint, fp + "\n");
-}
-
 StageContext sub_context(const StageContext& base, const std::string& sub) {
   StageContext c = base;
   c.dir = base.dir + "/" + sub;
@@ -45,104 +33,88 @@ StageContext sub_context(const StageContext& base, const std::string& sub) {
   return c;
 }
 
+// One stage of the study: its folder, and what to do when it is finished for this experiment
+// (read its result back from its done-manifest) or not (run it).  Each fills its part of the
+// StudyResult; `reuse` returns false when the stage must run.
+struct StudyStage {
+  std::string name;                  // folder under output.dir, and its name in messages
+  std::string what;                  // what running it means, for the stage line
+  std::function<bool()> reuse;
+  std::function<void(const StageContext&)> run;
+};
+
+std::vector<StudyStage> study_stages(const ExperimentConfig& c, const std::string& root,
+                                     StudyResult& r) {
+  std::vector<StudyStage> st;
+  st.push_back({layout::kGenerate, "generate", [&c, root, &r] {
+                  const std::string dir = layout::stage_dir(root, layout::kGenerate);
+                  auto g = finished_generate(dir, stage_fingerprint(c, Stage::Generate));
+                  if (g) r.generate = *g;
+                  return r.generate_reused = g.has_value();
+                },
+                [&c, &r](const StageContext& ctx) { r.generate = run_generate(c, ctx); }});
+  st.push_back({layout::kConsolidate, "consolidate", [&c, root, &r] {
+                  const std::string dir = layout::stage_dir(root, layout::kConsolidate);
+                  auto k = finished_consolidate(dir, stage_fingerprint(c, Stage::Consolidate));
+                  if (k) r.consolidate = *k;
+                  return r.consolidate_reused = k.has_value();
+                },
+                [&c, &r](const StageContext& ctx) {
+                  r.consolidate = run_consolidate(c, ctx);
+                  r.consolidate_ran = true;
+                }});
+  if (c.calibration.enabled)
+    st.push_back({layout::kCalibrate, "calibrate", [&c, root, &r] {
+                    const std::string dir = layout::stage_dir(root, layout::kCalibrate);
+                    auto k = finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate));
+                    if (k) r.calibrate = *k;
+                    return k.has_value();
+                  },
+                  [&c, &r](const StageContext& ctx) {
+                    r.calibrate = run_calibrate(c, ctx);
+                    r.calibrate_ran = true;
+                  }});
+  // faulting at each g-level, from the consolidated bed at that level (or, for a g-level the
+  // consolidation did not visit, the 1 g bed brought to N g by the fault stage)
+  r.faults.resize(c.fault.g_levels.size());
+  for (std::size_t k = 0; k < c.fault.g_levels.size(); ++k) {
+    const double g = c.fault.g_levels[k];
+    st.push_back({fault_dir_name(g), fault_dir_name(g) + ": faulting at " + g_label(g) + " g", [&c, root, &r, k, g] {
+                    const std::string dir = layout::fault_dir(root, g);
+                    if (!fault_finished(dir, stage_fingerprint(c, Stage::Fault))) return false;
+                    r.faults[k] = read_fault_result(dir);
+                    return true;
+                  },
+                  [&c, &r, k, g](const StageContext& ctx) {
+                    FaultOptions fo;
+                    fo.g_level = g;
+                    r.faults[k] = run_fault(c, fo, ctx);
+                  }});
+  }
+  return st;
+}
+
 }  // namespace
-
-bool generate_finished(const std::string& dir) {
-  return fs::exists(dir + "/" + layout::kSpecimen) && fs::exists(dir + "/summary.json");
-}
-
-bool consolidate_finished(const std::string& dir) {
-  return fs::exists(dir + "/summary.json") && fs::exists(dir + "/consolidation.csv") &&
-         !fs::exists(dir + "/consolidate.ckpt");
-}
-
-GenerateResult read_generate_result(const ExperimentConfig& c, const std::string& dir) {
-  GenerateResult r;
-  r.specimen_path = dir + "/" + layout::kSpecimen;
-  const World w = load_specimen(r.specimen_path);
-  const BedMeasure bm = measure_bed(
-      w, central_window(c.specimen.box_left_m, c.specimen.box_right_m,
-                        c.consolidation.central_fraction));
-  r.disks = bm.disks;
-  r.solid_fraction = bm.solid_fraction;
-  r.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
-  r.height_m = bm.surface_m;
-  r.coordination = bm.coordination;
-  r.steps = w.step_count();
-  return r;
-}
 
 StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   const double t0 = wall_seconds();
   StudyResult r;
-  const std::string fp = fingerprint(c);
-  const std::size_t nstages =
-      2 + (c.calibration.enabled ? 1 : 0) + c.fault.g_levels.size() + 1;
-  std::size_t stage_no = 0;
-  auto announce = [&](const std::string& what) {
-    ++stage_no;
-    base.event("run", "stage " + std::to_string(stage_no) + "/" + std::to_string(nstages) + ": " + what);
+  std::vector<StudyStage> stages = study_stages(c, base.dir, r);
+  const std::size_t n = stages.size() + 1;  // and the analysis
+  auto announce = [&](std::size_t k, const std::string& what) {
+    base.event("run", "stage " + std::to_string(k) + "/" + std::to_string(n) + ": " + what);
   };
-
-  // 1. the bed
-  const std::string gdir = layout::stage_dir(base.dir, layout::kGenerate);
-  const std::string gfp = stage_fingerprint(c, Stage::Generate);
-  if (generate_finished(gdir) && same_experiment(gdir, gfp)) {
-    announce("generate (finished before: reusing " + layout::generated_specimen(base.dir) + ")");
-    r.generate = read_generate_result(c, gdir);
-    r.generate_reused = true;
-  } else {
-    announce("generate");
-    r.generate = run_generate(c, sub_context(base, layout::kGenerate));
-    mark_done(gdir, gfp);
-  }
-
-  // 2. self-weight consolidation through consolidation.g_levels (a bed saved at each level)
-  const std::string cdir = layout::stage_dir(base.dir, layout::kConsolidate);
-  const std::string cfp = stage_fingerprint(c, Stage::Consolidate);
-  if (consolidate_finished(cdir) && same_experiment(cdir, cfp)) {
-    announce("consolidate (finished before)");
-    r.consolidate_reused = true;
-  } else {
-    announce("consolidate");
-    r.consolidate = run_consolidate(c, sub_context(base, layout::kConsolidate));
-    r.consolidate_ran = true;
-    mark_done(cdir, cfp);
-  }
-
-  // 3. the stiffness calibration, when asked for
-  if (c.calibration.enabled) {
-    const std::string kdir = layout::stage_dir(base.dir, layout::kCalibrate);
-    if (fs::exists(kdir + "/summary.json") && same_experiment(kdir, fp)) {
-      announce("calibrate (finished before)");
-    } else {
-      announce("calibrate");
-      r.calibrate = run_calibrate(c, sub_context(base, layout::kCalibrate));
-      r.calibrate_ran = true;
-      mark_done(kdir, fp);
-    }
-  }
-
-  // 4. faulting at each g-level, from the consolidated bed at that level (or, for a g-level
-  // the consolidation did not visit, the 1 g bed brought to N g by the fault stage)
-  std::vector<double> gs = c.fault.g_levels;
-  for (double g : gs) {
-    const std::string sub = fault_dir_name(g);
-    const std::string dir = base.dir + "/" + sub;
-    if (fault_finished(dir, stage_fingerprint(c, Stage::Fault))) {
-      announce(sub + " (finished before)");
-      r.faults.push_back(read_fault_result(dir));
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    StudyStage& s = stages[k];
+    if (s.reuse()) {
+      announce(k + 1, s.name + " (finished before)");
       continue;
     }
-    announce(sub + ": faulting at " + g_label(g) + " g");
-    FaultOptions fo;
-    fo.g_level = g;
-    r.faults.push_back(run_fault(c, fo, sub_context(base, sub)));
+    announce(k + 1, s.what);
+    s.run(sub_context(base, s.name));
   }
-
-  // 5. analysis and report
-  announce("analyze and report");
-  r.analysis = analyze_study(c, sub_context(base, "analyze"));
+  announce(n, "analyze and report");
+  r.analysis = analyze_study(c, sub_context(base, layout::kAnalyze));
   r.seconds = wall_seconds() - t0;
   r.report_path = write_study_report(c, r);
   base.event("run", "report: " + r.report_path);
@@ -228,11 +200,11 @@ void specimen_section(HtmlReport& rep, const ExperimentConfig& c, const StudyRes
 
 }
 
-// The consolidation and calibration stages, when they ran.
+// The consolidation and calibration stages (run in this call or read back from their manifests).
 void consolidation_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
   const std::string root = c.output.dir;
   rep.section("Consolidation and calibration");
-  if (r.consolidate_ran && !r.consolidate.levels.empty()) {
+  if (!r.consolidate.levels.empty()) {
     Table t;
     t.caption = "Self-weight consolidation: surface settlement relative to the first level, "
                 "simulated and Eq. 2 (M = B sigma^m, the centrifuge's fit)";

@@ -4,10 +4,11 @@
 // write one self-contained HTML report (<output.dir>/report.html) with the figures, the tables
 // and the paper's text-stated results (MODEL.md section 9) beside the simulated ones.
 //
-// Resume in place: a finished stage is skipped on rerun (generate: its specimen.scarp and
-// summary.json exist; consolidate: its summary.json and consolidation.csv, no checkpoint;
-// calibrate: its summary.json, no checkpoint; fault-<N>g: its fault.done); an interrupted one continues from its
-// checkpoint.  The analysis and the report are cheap and always redone.
+// The study is a list of stages (study.cpp, study_stages), run in order.  Resume in place: a
+// stage whose folder holds its done-manifest, made by this experiment's stage fingerprint
+// (experiment/done.h), is skipped on rerun and its result read back from the manifest; an
+// interrupted one continues from its checkpoint.  The analysis and the report are cheap and
+// always redone.
 #pragma once
 
 #include <string>
@@ -26,9 +27,9 @@ namespace scarp {
 struct StudyResult {
   GenerateResult generate;
   bool generate_reused = false;
-  ConsolidateResult consolidate;  // filled when it ran in this call
+  ConsolidateResult consolidate;  // run in this call, or read back from its done-manifest
   bool consolidate_ran = false, consolidate_reused = false;
-  CalibrateResult calibrate;      // filled when it ran in this call
+  CalibrateResult calibrate;      // (when enabled) run in this call or read back
   bool calibrate_ran = false;
   std::vector<FaultResult> faults;  // ascending fault.g_levels order as configured
   StudyAnalysis analysis;
@@ -38,12 +39,6 @@ struct StudyResult {
 
 // `base.dir` is the output folder (output.dir); each stage gets base with dir = base.dir/<sub>.
 StudyResult run_study(const ExperimentConfig& c, const StageContext& base);
-
-// The headline facts of a finished generate stage, measured again from its specimen.
-GenerateResult read_generate_result(const ExperimentConfig& c, const std::string& dir);
-bool generate_finished(const std::string& dir);
-// consolidate/summary.json and consolidation.csv written, no checkpoint left.
-bool consolidate_finished(const std::string& dir);
 
 // Writes <output.dir>/report.html from what is on disk and in the results.
 std::string write_study_report(const ExperimentConfig& c, const StudyResult& r);

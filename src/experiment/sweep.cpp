@@ -121,7 +121,9 @@ std::vector<std::vector<std::string>> bed_commands(const SweepPlan& p, std::size
   std::vector<std::vector<std::string>> cmds;
   for (const char* stage : {layout::kGenerate, layout::kConsolidate}) {
     const std::string d = layout::stage_dir(bed.dir, stage);
-    const bool done = std::string_view(stage) == layout::kGenerate ? generate_finished(d) : consolidate_finished(d);
+    const bool done = std::string_view(stage) == layout::kGenerate
+                          ? finished_generate(d, stage_fingerprint(bed.config, Stage::Generate)).has_value()
+                          : finished_consolidate(d, stage_fingerprint(bed.config, Stage::Consolidate)).has_value();
     if (done) continue;
     std::vector<std::string> cmd = {self_exe(o), stage, toml, "--out", bed.dir};
     for (const std::string& a : common_args(p, o)) cmd.push_back(a);
@@ -251,8 +253,11 @@ bool sweep_member_failed(const SweepPlan& p, std::size_t m) {
   return fs::exists(member_dir(p, m) + "/sweep.failed");
 }
 bool sweep_bed_done(const SweepPlan& p, std::size_t b) {
-  return generate_finished(layout::stage_dir(p.beds[b].dir, layout::kGenerate)) &&
-         consolidate_finished(layout::stage_dir(p.beds[b].dir, layout::kConsolidate));
+  const SweepBed& bed = p.beds[b];
+  return finished_generate(layout::stage_dir(bed.dir, layout::kGenerate),
+                           stage_fingerprint(bed.config, Stage::Generate)) &&
+         finished_consolidate(layout::stage_dir(bed.dir, layout::kConsolidate),
+                              stage_fingerprint(bed.config, Stage::Consolidate));
 }
 
 // ---------------------------------------------------------------------------------------------

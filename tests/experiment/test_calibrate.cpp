@@ -3,6 +3,8 @@
 // finished pairs are read back, an interrupted pair resumes.
 #include <gtest/gtest.h>
 
+#include "config/experiment_toml.h"
+
 #include <cmath>
 
 #include "consolidate_bed.h"
@@ -130,4 +132,14 @@ TEST(Calibrate, PicksThePairThatMadeTheMeasuredCurve) {
   const CsvTable sw = read_csv(dir + "/sweep.csv", {"kn0_N_m", "m", "rms_error_mm",
                                                     "settlement_40g_mm"});
   EXPECT_EQ(sw.rows.size(), 3u);
+
+  // 3. a pair is reused only for the bed and consolidation it was made with: another disk-disk
+  //    friction runs every pair again (before the done-manifests a pair_result.csv of the same
+  //    g-levels was reused whatever made it)
+  c.contact.friction *= 0.5;
+  const CalibrateResult r3 = run_calibrate(c, context(dir), o);
+  for (const CalibrationPair& p : r3.pairs) EXPECT_FALSE(p.reused);
+  EXPECT_TRUE(finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate)));
+  c.contact.friction *= 2.0;
+  EXPECT_FALSE(finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate)));
 }

@@ -179,7 +179,7 @@ TEST(FaultStage, BlockMovesTheCommandedDistanceAndCapturesAtTheThrows) {
 
   // files
   for (const char* f : {"profiles.csv", "reaction.csv", "markers_0mm.csv", "markers_1mm.csv",
-                        "markers_2mm.csv", "markers_3mm.csv", "summary.json", "fault.done",
+                        "markers_2mm.csv", "markers_3mm.csv", "summary.json", "stage.done",
                         "initial.scarp", "specimen.scarp"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   const CsvTable p = read_csv(dir + "/profiles.csv",

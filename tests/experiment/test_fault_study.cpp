@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "config/experiment_toml.h"
 #include "experiment/study.h"
 #include "fault_bed.h"
 #include "io/atomic_file.h"
@@ -62,6 +63,34 @@ TEST(FaultStudy, RunsEveryStageThenReusesThem) {
   ASSERT_EQ(again.faults.size(), 1u);
   EXPECT_TRUE(again.faults[0].skipped);
   EXPECT_EQ(again.faults[0].state_hash, r.faults[0].state_hash);
+  // the reused stages' results are the ones their runs recorded, bit for bit, not measured again
+  EXPECT_EQ(again.generate.disks, r.generate.disks);
+  EXPECT_EQ(again.generate.solid_fraction, r.generate.solid_fraction);
+  EXPECT_EQ(again.generate.coordination, r.generate.coordination);
+  EXPECT_EQ(again.generate.steps, r.generate.steps);
+  EXPECT_EQ(again.generate.specimen_path, r.generate.specimen_path);
+  EXPECT_EQ(again.generate.seconds, r.generate.seconds);
+  EXPECT_EQ(again.generate.steps_to_landing, r.generate.steps_to_landing);
+  EXPECT_EQ(again.consolidate.final_state_hash, r.consolidate.final_state_hash);
+  ASSERT_EQ(again.consolidate.levels.size(), r.consolidate.levels.size());
+  EXPECT_EQ(again.consolidate.levels.back().surface_m, r.consolidate.levels.back().surface_m);
+  EXPECT_EQ(again.consolidate.profiles.size(), r.consolidate.profiles.size());
+  EXPECT_EQ(again.faults[0].captures.size(), r.faults[0].captures.size());
+  EXPECT_EQ(again.faults[0].captures.back().dy_m, r.faults[0].captures.back().dy_m);
+  EXPECT_EQ(again.faults[0].speed.speed_m_s, r.faults[0].speed.speed_m_s);
+
+  // another experiment's stages are not reused: a changed fault key reruns only the fault
+  // stage; a changed contact key reruns all of them
+  ExperimentConfig other = c;
+  other.fault.throw_m *= 0.5;
+  const StudyResult third = run_study(other, base);
+  EXPECT_TRUE(third.generate_reused);
+  EXPECT_TRUE(third.consolidate_reused);
+  EXPECT_FALSE(third.faults[0].skipped);
+  EXPECT_NEAR(third.faults[0].final_throw_m, other.fault.throw_m, 0.1 * other.fault.throw_m);
+  EXPECT_FALSE(fault_finished(t.str() + "/fault-4g", stage_fingerprint(c, Stage::Fault)));
+  EXPECT_TRUE(fault_finished(t.str() + "/fault-4g", stage_fingerprint(other, Stage::Fault)));
+  EXPECT_TRUE(fault_finished(t.str() + "/fault-4g", ""));  // by any experiment
 }
 
 // A normal fault through the same tiny study: the block sinks, the hanging wall's surface
