@@ -177,4 +177,19 @@ LayerDiskDisplacement layer_disk_displacement(Values x0_m, Values y0_m, Values x
   return d;
 }
 
+double top_marker_mean_y(Values x_m, Values y_m, std::span<const int> tag, double x_min_m,
+                         double x_max_m) {
+  int top = 0;
+  for (int t : tag) top = std::max(top, t);
+  if (top <= 0) return kNaN;
+  double s = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < tag.size(); ++i)
+    if (tag[i] == top && x_m[i] >= x_min_m && x_m[i] <= x_max_m) {
+      s += y_m[i];
+      ++n;
+    }
+  return n ? s / static_cast<double>(n) : kNaN;
+}
+
 }  // namespace scarp::analysis

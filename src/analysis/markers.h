@@ -84,4 +84,9 @@ LayerDiskDisplacement layer_disk_displacement(Values x0_m, Values y0_m, Values x
                                               double bin_m,
                                               BinStatistic stat = BinStatistic::Median);
 
+// Mean centre elevation of the disks of the highest marker layer (the largest tag > 0) whose
+// centre x lies in [x_min_m, x_max_m]; NaN when no disk is tagged or none of that layer is there.
+double top_marker_mean_y(Values x_m, Values y_m, std::span<const int> tag, double x_min_m,
+                         double x_max_m);
+
 }  // namespace scarp::analysis

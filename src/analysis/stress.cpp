@@ -1,5 +1,7 @@
 #include "analysis/stress.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "analysis/bulk.h"
@@ -125,6 +127,39 @@ std::vector<StressSample> vertical_stress_profile(std::span<const ContactRecord>
     out.push_back(s);
   }
   return out;
+}
+
+std::vector<double> profile_elevations(double surface_m, double radius_m, int points) {
+  const double lo = radius_m, hi = std::max(radius_m, surface_m - radius_m);
+  std::vector<double> y;
+  if (points <= 1) return {0.5 * (lo + hi)};
+  for (int k = 0; k < points; ++k)
+    y.push_back(hi - (hi - lo) * static_cast<double>(k) / static_cast<double>(points - 1));
+  return y;
+}
+
+ProfileSummary summarize_profile(const std::vector<StressSample>& samples, double min_depth_m) {
+  double k0 = 0, er = 0, ek = 0;
+  long n = 0;
+  for (const StressSample& p : samples) {
+    if (!(p.depth_m >= min_depth_m - 1e-12) || !(p.geostatic_kPa > 0) ||
+        !std::isfinite(p.sigma_v_kPa) || !std::isfinite(p.K0))
+      continue;
+    k0 += p.K0;
+    const double d = p.sigma_v_kPa - p.geostatic_kPa;
+    er += (d / p.geostatic_kPa) * (d / p.geostatic_kPa);
+    ek += d * d;
+    ++n;
+  }
+  ProfileSummary r;
+  r.samples = static_cast<std::size_t>(n);
+  if (n) {
+    const double dn = static_cast<double>(n);
+    r.K0 = k0 / dn;
+    r.error_rel = std::sqrt(er / dn);
+    r.error_kPa = std::sqrt(ek / dn);
+  }
+  return r;
 }
 
 }  // namespace scarp::analysis

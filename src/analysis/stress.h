@@ -89,4 +89,21 @@ std::vector<StressSample> vertical_stress_profile(std::span<const ContactRecord>
                                                   double gamma_kN_m3, double g_level,
                                                   StressMethod method = StressMethod::PfcCircle);
 
+// The circle centres of a vertical stress profile: `points` elevations from one circle radius
+// below the surface down to one radius above the base, top first (ascending depth); one point
+// is the middle of that range.
+std::vector<double> profile_elevations(double surface_m, double radius_m, int points);
+
+// A stress profile summed up below a depth (the consolidation's K0 and its match to the
+// geostatic stress gamma N D): the mean K0 and the RMS of sigma_v / (gamma N D) - 1 and of
+// sigma_v - gamma N D over the samples at least `min_depth_m` deep with a geostatic stress
+// and a finite sigma_v and K0; NaN when there is none.
+struct ProfileSummary {
+  double K0 = kNaN;
+  double error_rel = kNaN;  // RMS of the relative error
+  double error_kPa = kNaN;  // RMS of the error
+  std::size_t samples = 0;  // samples used
+};
+ProfileSummary summarize_profile(const std::vector<StressSample>& samples, double min_depth_m);
+
 }  // namespace scarp::analysis

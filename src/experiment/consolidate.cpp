@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "analysis/calibration.h"
+#include "analysis/markers.h"
+#include "analysis/stress.h"
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
 #include "engine/profile.h"
@@ -220,62 +222,6 @@ struct scarp::record::Fields<scarp::ConsolidateResult> {
 
 namespace scarp {
 namespace {
-
-// ----- measurements -----
-
-struct ProfileStats {
-  double K0 = kNaN, err_rel = kNaN, err_kPa = kNaN;
-};
-
-ProfileStats profile_stats(const std::vector<StressSample>& s) {
-  double k0 = 0, er = 0, ek = 0;
-  long n = 0;
-  for (const StressSample& p : s) {
-    if (!(p.depth_m >= kStressProfileMinDepth_m - 1e-12) || !(p.geostatic_kPa > 0) ||
-        !std::isfinite(p.sigma_v_kPa) || !std::isfinite(p.K0))
-      continue;
-    k0 += p.K0;
-    const double d = p.sigma_v_kPa - p.geostatic_kPa;
-    er += (d / p.geostatic_kPa) * (d / p.geostatic_kPa);
-    ek += d * d;
-    ++n;
-  }
-  ProfileStats r;
-  if (n) {
-    const double dn = static_cast<double>(n);
-    r.K0 = k0 / dn;
-    r.err_rel = std::sqrt(er / dn);
-    r.err_kPa = std::sqrt(ek / dn);
-  }
-  return r;
-}
-
-// Mean centre elevation of the disks of the highest marker layer whose centre lies in the
-// window; NaN when no disk is tagged.
-double top_marker_y(const World& w, const BedWindow& win) {
-  int top = 0;
-  for (int t : w.tag()) top = std::max(top, t);
-  if (top <= 0) return kNaN;
-  double s = 0;
-  long n = 0;
-  for (std::size_t i = 0; i < w.size(); ++i)
-    if (w.tag()[i] == top && w.x()[i] >= win.x_min_m && w.x()[i] <= win.x_max_m) {
-      s += w.y()[i];
-      ++n;
-    }
-  return n ? s / static_cast<double>(n) : kNaN;
-}
-
-// Circle centres from one radius below the surface down to one radius above the base, top
-// first (ascending depth).
-std::vector<double> profile_elevations(double surface_m, double radius_m, int points) {
-  const double lo = radius_m, hi = std::max(radius_m, surface_m - radius_m);
-  std::vector<double> y;
-  if (points <= 1) return {0.5 * (lo + hi)};
-  for (int k = 0; k < points; ++k)
-    y.push_back(hi - (hi - lo) * static_cast<double>(k) / static_cast<double>(points - 1));
-  return y;
-}
 
 // ----- outputs -----
 
@@ -528,215 +474,200 @@ void write_summary(const std::string& path, const ExperimentConfig& c, const Con
 
 }  // namespace
 
-ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
-                                  const ConsolidateOptions& o) {
-  const double t0 = wall_seconds();
-  std::filesystem::create_directories(ctx.dir);
-  const ConsolidationConfig& cc = c.consolidation;
-  if (cc.g_levels.empty()) throw InputError("consolidation.g_levels is empty");
-  const std::string spath =
-      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
-  SpecimenInfo info;
-  World bed = load_specimen(spath, &info);
+namespace {
 
-  ConsolidateResult r;
+// What a run works with, fixed at its start: the bed's box (or the column's), the central
+// window that measures the surface, the stress-profile circles and the levels that get
+// particle files.
+struct ConsolidatePlan {
+  std::string specimen_path;
+  SpecimenInfo info;
+  double left = 0, right = 0, top = 0;  // the guard box
+  BedWindow win;
+  std::vector<double> profile_x;        // the stress-profile circles' centres
+  std::set<double> particle_levels;     // fault.g_levels
+  double K0_eq8 = 0;
+};
+
+// Loads the 1 g bed into `bed`, sets the result's Eq. 2 basis, column and stiffness, and
+// checks that the profile circles fit the central part of the bed.
+ConsolidatePlan plan_consolidation(const ExperimentConfig& c, const ConsolidateOptions& o,
+                                   ConsolidateResult& r, World& bed) {
+  const ConsolidationConfig& cc = c.consolidation;
+  ConsolidatePlan pl;
+  pl.specimen_path =
+      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
+  bed = load_specimen(pl.specimen_path, &pl.info);
   r.stiffness = o.stiffness ? *o.stiffness : depth_stiffness_from(c.contact);
-  const DepthStiffness& law = r.stiffness;
   r.eq2_B_kPa = c.calibration.B_kPa;
   r.eq2_m = c.calibration.m;
-  {
-    const BedMeasure m0 =
-        measure_bed(bed, central_window(info.box_left_m, info.box_right_m, cc.central_fraction));
-    r.gamma_kN_m3 = o.eq2_gamma_kN_m3 > 0 ? o.eq2_gamma_kN_m3 : m0.unit_weight_kN_m3;
-    r.height_m = o.eq2_height_m > 0 ? o.eq2_height_m : m0.surface_m;
-  }
-  double left = info.box_left_m, right = info.box_right_m;
-  r.column_x_m = 0.5 * (left + right);
+  const BedMeasure m0 = measure_bed(
+      bed, central_window(pl.info.box_left_m, pl.info.box_right_m, cc.central_fraction));
+  r.gamma_kN_m3 = o.eq2_gamma_kN_m3 > 0 ? o.eq2_gamma_kN_m3 : m0.unit_weight_kN_m3;
+  r.height_m = o.eq2_height_m > 0 ? o.eq2_height_m : m0.surface_m;
+  pl.left = pl.info.box_left_m, pl.right = pl.info.box_right_m;
+  r.column_x_m = 0.5 * (pl.left + pl.right);
   r.column_width_m = o.column_width_m;
   if (o.column_width_m > 0) {
-    left = r.column_x_m - 0.5 * o.column_width_m;
-    right = r.column_x_m + 0.5 * o.column_width_m;
+    pl.left = r.column_x_m - 0.5 * o.column_width_m;
+    pl.right = r.column_x_m + 0.5 * o.column_width_m;
   }
-  const BedWindow win = central_window(left, right, cc.central_fraction);
+  pl.win = central_window(pl.left, pl.right, cc.central_fraction);
   // the stress-profile columns: profile_columns circles, one diameter apart, centred
-  std::vector<double> profile_x;
   for (int k = 0; k < cc.profile_columns; ++k)
-    profile_x.push_back(r.column_x_m +
-                        (k - 0.5 * (cc.profile_columns - 1)) * 2.0 * cc.measure_radius_m);
-  if (2.0 * cc.measure_radius_m * cc.profile_columns > cc.central_fraction * (right - left) * (1 + 1e-12))
+    pl.profile_x.push_back(r.column_x_m +
+                           (k - 0.5 * (cc.profile_columns - 1)) * 2.0 * cc.measure_radius_m);
+  if (2.0 * cc.measure_radius_m * cc.profile_columns > cc.central_fraction * (pl.right - pl.left) * (1 + 1e-12))
     throw InputError("consolidation.profile_columns = " + std::to_string(cc.profile_columns) +
                      " circles of consolidation.measure_radius_m = " + g_label(cc.measure_radius_m) +
                      " m are wider than the central part of the bed (" +
-                     g_label(cc.central_fraction * (right - left)) +
+                     g_label(cc.central_fraction * (pl.right - pl.left)) +
                      " m, consolidation.central_fraction of its width); use fewer or smaller");
-  const double top = 3.0 * info.height_m + 0.05;
-  const std::string where = ctx.dir + "/" + o.stage;
+  pl.top = 3.0 * pl.info.height_m + 0.05;
+  pl.particle_levels = std::set<double>(c.fault.g_levels.begin(), c.fault.g_levels.end());
+  pl.K0_eq8 = analysis::k0_from_friction_angle(c.calibration.phi_deg);
+  return pl;
+}
 
-  const StageProfiler profiler(ctx, o.stage);
-  Checkpointer ckpt(ctx, "consolidate", "consolidate");
-  LevelState p;
-  World w;
-  if (auto payload = ckpt.load()) {
-    p = resume_from<LevelState>(*payload, w, ctx.dir + "/consolidate.ckpt", kStage);
-    if (p.records.size() != p.next_level || p.next_level > cc.g_levels.size())
-      throw RunError(where + ": consolidate checkpoint does not match consolidation.g_levels");
-    for (std::size_t k = 0; k < p.records.size(); ++k)
-      if (p.records[k].g_level != cc.g_levels[k])
-        throw RunError(where + ": consolidate checkpoint was made with other g-levels; delete " +
-                       ctx.dir + " to start over");
-    ctx.event(o.stage, "resumed at step " + std::to_string(w.step_count()) + ", level " +
-                           std::to_string(p.next_level + 1) + " of " +
-                           std::to_string(cc.g_levels.size()));
-  } else {
-    w = std::move(bed);
-    if (o.column_width_m > 0) {
-      const ColumnCut cut = cut_column(w, r.column_x_m, o.column_width_m, top,
-                                       c.contact.wall_kn_N_m, c.contact.wall_ks_N_m,
-                                       c.contact.wall_friction);
-      if (w.size() < 20)
-        throw InputError("calibration.column_width_m = " + g_label(o.column_width_m) +
-                         " m leaves " + std::to_string(w.size()) +
-                         " disks in the column; make it wider");
-      w.set_g_level(cc.g_levels.front());
-      apply_depth_stiffness(w, law);
-      ServoOptions sv;
-      sv.ratio_target = c.specimen.settle_ratio;
-      sv.max_steps = c.specimen.settle_max_steps;
-      const long steps = servo_column_walls(w, cut, sv, o.stage + " column walls");
-      p.column_removed = cut.removed;
-      p.column_servo_steps = steps;
-      p.column_target_N = 0.5 * (cut.target_left_N + cut.target_right_N);
-      std::ostringstream m;
-      m.precision(4);
-      m << "column " << o.column_width_m * 1e3 << " mm wide: removed " << cut.removed
-        << " disks, " << w.size() << " left; walls servoed to " << cut.target_left_N << " and "
-        << cut.target_right_N << " N/m in " << steps << " steps";
-      ctx.event(o.stage, m.str());
-    }
+// A resumed run must be the same run: the levels done so far are the configured ones.
+void check_resumed(const LevelState& p, const ConsolidationConfig& cc, const std::string& where,
+                   const std::string& dir) {
+  if (p.records.size() != p.next_level || p.next_level > cc.g_levels.size())
+    throw RunError(where + ": consolidate checkpoint does not match consolidation.g_levels");
+  for (std::size_t k = 0; k < p.records.size(); ++k)
+    if (p.records[k].g_level != cc.g_levels[k])
+      throw RunError(where + ": consolidate checkpoint was made with other g-levels; delete " +
+                     dir + " to start over");
+}
+
+// The calibration's column: cut from the middle of the bed, walls servoed to the forces the
+// cut removed, at the first level.
+void cut_and_servo_column(const ExperimentConfig& c, const ConsolidateOptions& o,
+                          const ConsolidateResult& r, const ConsolidatePlan& pl, World& w,
+                          LevelState& p, const StageContext& ctx) {
+  const ColumnCut cut = cut_column(w, r.column_x_m, o.column_width_m, pl.top, c.contact.wall_kn_N_m,
+                                   c.contact.wall_ks_N_m, c.contact.wall_friction);
+  if (w.size() < 20)
+    throw InputError("calibration.column_width_m = " + g_label(o.column_width_m) + " m leaves " +
+                     std::to_string(w.size()) + " disks in the column; make it wider");
+  w.set_g_level(c.consolidation.g_levels.front());
+  apply_depth_stiffness(w, r.stiffness);
+  ServoOptions sv;
+  sv.ratio_target = c.specimen.settle_ratio;
+  sv.max_steps = c.specimen.settle_max_steps;
+  const long steps = servo_column_walls(w, cut, sv, o.stage + " column walls");
+  p.column_removed = cut.removed;
+  p.column_servo_steps = steps;
+  p.column_target_N = 0.5 * (cut.target_left_N + cut.target_right_N);
+  std::ostringstream m;
+  m.precision(4);
+  m << "column " << o.column_width_m * 1e3 << " mm wide: removed " << cut.removed << " disks, "
+    << w.size() << " left; walls servoed to " << cut.target_left_N << " and "
+    << cut.target_right_N << " N/m in " << steps << " steps";
+  ctx.event(o.stage, m.str());
+}
+
+// The start of a level: the bed to g, and the level's rest window in steps (a multiple of the
+// ratio checks, from this level's first dt), fixed here and kept in the checkpoint.
+void start_level(World& w, double g, const ConsolidateResult& r, const SettleOptions& so,
+                 const ConsolidationConfig& cc, LevelState& p) {
+  set_bed_g_level(w, g, r.stiffness);
+  p.started = true;
+  p.level_start_step = w.step_count();
+  p.rest_window_steps = 0;
+  p.rest_last = kNaN;
+  if (cc.rest_window_s > 0) {
+    const double checks = std::ceil(cc.rest_window_s / (w.dt() * double(so.check_every)));
+    p.rest_window_steps = so.check_every * std::max(1L, static_cast<long>(checks));
   }
-  w.set_threads(c.threads);
-  w.set_profile(profiler.get());
-  r.disks = static_cast<long>(w.size());
+}
 
-  SettleOptions so = settle_options(c.specimen, law, guard_box(left, right, 0.0, top));
-
-  double level_t0 = wall_seconds() - p.level_seconds;
-  auto save_now = [&](bool force) {
-    ckpt.maybe([&] {
-      p.level_seconds = wall_seconds() - level_t0;
-      return checkpoint_payload(p, w);
-    }, w.step_count(), force);
-  };
-  auto save = [&](long) { save_now(false); };
-  const std::set<double> particle_levels(c.fault.g_levels.begin(), c.fault.g_levels.end());
+// One level measured at rest: the surface and its settlement, the moduli since the previous
+// level (Eq. 1), the stress profile and what it says (K0, the match to gamma N D).
+struct LevelMeasure {
+  LevelResult L;
+  std::vector<StressSample> profile;
+};
+LevelMeasure measure_level(const ExperimentConfig& c, const ConsolidateResult& r,
+                           const ConsolidatePlan& pl, const World& w, double g,
+                           const LevelState& p, const SettleResult& sr, double rest_change_m) {
+  const ConsolidationConfig& cc = c.consolidation;
   const double H = r.height_m, G = r.gamma_kN_m3;
-  const double K0_eq8 = analysis::k0_from_friction_angle(c.calibration.phi_deg);
-
-  for (std::size_t k = p.next_level; k < cc.g_levels.size(); ++k) {
-    const double g = cc.g_levels[k];
-    const std::string lab = g_label(g);
-    if (!p.started) {
-      set_bed_g_level(w, g, law);
-      p.started = true;
-      p.level_start_step = w.step_count();
-      level_t0 = wall_seconds();
-      // the rest window in steps, a multiple of the ratio checks, from this level's first dt
-      p.rest_window_steps = 0;
-      p.rest_last = kNaN;
-      if (cc.rest_window_s > 0) {
-        const double checks = std::ceil(cc.rest_window_s / (w.dt() * double(so.check_every)));
-        p.rest_window_steps = so.check_every * std::max(1L, static_cast<long>(checks));
-      }
-    }
-    RestCriterion rest;
-    rest.window_steps = p.rest_window_steps;
-    rest.tol = cc.rest_tol_m;
-    rest.measure = [&win](const World& ww) { return mean_surface_m(ww, win); };
-    rest.last = p.rest_last;
-    so.rest = &rest;
-    auto save_level = [&](long step) {
-      p.rest_last = rest.last;
-      save(step);
+  const BedMeasure bm = measure_bed(w, pl.win);
+  LevelMeasure m;
+  LevelResult& L = m.L;
+  L.g_level = g;
+  L.surface_m = bm.surface_m;
+  L.settlement_m = p.records.empty() ? 0.0 : p.records.front().surface_m - bm.surface_m;
+  L.marker_y_m = analysis::top_marker_mean_y(w.x(), w.y(), w.tag(), pl.win.x_min_m, pl.win.x_max_m);
+  L.settlement_marker_m = p.records.empty() ? 0.0 : p.records.front().marker_y_m - L.marker_y_m;
+  L.measured_m = analysis::eq2_settlement_relative_m(g, G, H, r.eq2_B_kPa, r.eq2_m, cc.g_levels.front());
+  L.sigma_mid_kPa = analysis::overburden_kPa(G, g, 0.5 * H);
+  L.M_kPa = L.M_sigma_kPa = L.M_eq2_kPa = L.M_secant_kPa = L.M_marker_kPa = kNaN;
+  if (!p.records.empty()) {
+    const auto state = [](const LevelResult& x) {
+      return analysis::LevelState{x.sigma_mid_kPa, x.settlement_m, x.measured_m,
+                                  x.settlement_marker_m};
     };
-    so.stage = o.stage + " " + lab + " g";
-    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-    const SettleResult sr = settle(w, so, ctx, save_level);
-    if (ctx.progress) ctx.progress->end();
-    so.rest = nullptr;
-    p.rest_last = rest.last;
-
-    const BedMeasure bm = measure_bed(w, win);
-    LevelResult L;
-    L.g_level = g;
-    L.surface_m = bm.surface_m;
-    L.settlement_m = p.records.empty() ? 0.0 : p.records.front().surface_m - bm.surface_m;
-    L.marker_y_m = top_marker_y(w, win);
-    L.settlement_marker_m = p.records.empty() ? 0.0 : p.records.front().marker_y_m - L.marker_y_m;
-    L.measured_m = analysis::eq2_settlement_relative_m(g, G, H, r.eq2_B_kPa, r.eq2_m,
-                                                       cc.g_levels.front());
-    L.sigma_mid_kPa = analysis::overburden_kPa(G, g, 0.5 * H);
-    L.M_kPa = L.M_sigma_kPa = L.M_eq2_kPa = L.M_secant_kPa = L.M_marker_kPa = kNaN;
-    if (!p.records.empty()) {
-      const auto state = [](const LevelResult& x) {
-        return analysis::LevelState{x.sigma_mid_kPa, x.settlement_m, x.measured_m,
-                                    x.settlement_marker_m};
-      };
-      const analysis::LevelModuli mod =
-          analysis::level_moduli(state(p.records.front()), state(p.records.back()), state(L), H);
-      L.M_sigma_kPa = mod.sigma_kPa;
-      L.M_kPa = mod.M_kPa;
-      L.M_eq2_kPa = mod.M_eq2_kPa;
-      L.M_marker_kPa = mod.M_marker_kPa;
-      L.M_secant_kPa = mod.M_secant_kPa;
-    }
-    L.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
-    L.solid_fraction = bm.solid_fraction;
-    L.ratio = sr.ratio;
-    L.steps = w.step_count() - p.level_start_step;
-    L.rest_change_m = p.rest_window_steps > 0 ? rest.change : kNaN;
-    L.seconds = wall_seconds() - level_t0;
-
-    const std::vector<ContactRecord> contacts = w.contacts();
-    const std::vector<double> ys =
-        profile_elevations(bm.surface_m, cc.measure_radius_m, cc.profile_points);
-    std::vector<StressSample> prof = analysis::vertical_stress_profile(
-        contacts, w.x(), w.y(), w.radius(), profile_x, ys, cc.measure_radius_m, bm.surface_m,
-        bm.unit_weight_kN_m3, g, analysis::StressMethod::PfcCircle);
-    const ProfileStats ps = profile_stats(prof);
-    L.K0 = ps.K0;
-    L.stress_error_rel = ps.err_rel;
-    L.stress_error_kPa = ps.err_kPa;
-
-    write_profile_csv(ctx.dir + "/stress_profile_" + lab + "g.csv", prof);
-    if (o.save_specimens) {
-      SpecimenInfo si = info;
-      si.stage = "consolidate-" + lab + "g";
-      si.fingerprint = fingerprint(c);
-      si.g_level = g;
-      si.surface_m = bm.surface_m;
-      save_specimen(ctx.dir + "/" + layout::consolidated_specimen_name(g), w, si);
-    }
-    const bool last = k + 1 == cc.g_levels.size();
-    if (o.particles && c.output.vtk && (last || particle_levels.count(g)))
-      write_particles(ctx.dir + "/" + layout::consolidated_particles_stem(g), w);
-    {
-      std::ostringstream m;
-      m.precision(4);
-      m << lab << " g: settlement " << L.settlement_m * 1e3 << " mm (Eq. 2 "
-        << L.measured_m * 1e3 << " mm), K0 " << L.K0 << ", " << L.steps << " steps";
-      if (p.rest_window_steps > 0)
-        m << " (surface moved " << L.rest_change_m * 1e6 << " um over the last "
-          << p.rest_window_steps << ")";
-      ctx.event(o.stage, m.str());
-    }
-    p.records.push_back(L);
-    p.profiles.push_back(std::move(prof));
-    p.next_level = k + 1;
-    p.started = false;
-    p.level_seconds = 0;
-    save_now(true);
+    const analysis::LevelModuli mod =
+        analysis::level_moduli(state(p.records.front()), state(p.records.back()), state(L), H);
+    L.M_sigma_kPa = mod.sigma_kPa;
+    L.M_kPa = mod.M_kPa;
+    L.M_eq2_kPa = mod.M_eq2_kPa;
+    L.M_marker_kPa = mod.M_marker_kPa;
+    L.M_secant_kPa = mod.M_secant_kPa;
   }
+  L.unit_weight_kN_m3 = bm.unit_weight_kN_m3;
+  L.solid_fraction = bm.solid_fraction;
+  L.ratio = sr.ratio;
+  L.steps = w.step_count() - p.level_start_step;
+  L.rest_change_m = p.rest_window_steps > 0 ? rest_change_m : kNaN;
 
+  const std::vector<ContactRecord> contacts = w.contacts();
+  const std::vector<double> ys =
+      analysis::profile_elevations(bm.surface_m, cc.measure_radius_m, cc.profile_points);
+  m.profile = analysis::vertical_stress_profile(
+      contacts, w.x(), w.y(), w.radius(), pl.profile_x, ys, cc.measure_radius_m, bm.surface_m,
+      bm.unit_weight_kN_m3, g, analysis::StressMethod::PfcCircle);
+  const analysis::ProfileSummary ps = analysis::summarize_profile(m.profile, kStressProfileMinDepth_m);
+  L.K0 = ps.K0;
+  L.stress_error_rel = ps.error_rel;
+  L.stress_error_kPa = ps.error_kPa;
+  return m;
+}
+
+// A level's files: its stress profile, its bed, its particles (at the fault's g-levels and
+// the last level), and its line in the log.
+void write_level_outputs(const ExperimentConfig& c, const ConsolidateOptions& o,
+                         const StageContext& ctx, const ConsolidatePlan& pl, const World& w,
+                         const LevelMeasure& m, bool last, long rest_window_steps) {
+  const LevelResult& L = m.L;
+  const std::string lab = g_label(L.g_level);
+  write_profile_csv(ctx.dir + "/stress_profile_" + lab + "g.csv", m.profile);
+  if (o.save_specimens) {
+    SpecimenInfo si = pl.info;
+    si.stage = "consolidate-" + lab + "g";
+    si.fingerprint = fingerprint(c);
+    si.g_level = L.g_level;
+    si.surface_m = L.surface_m;
+    save_specimen(ctx.dir + "/" + layout::consolidated_specimen_name(L.g_level), w, si);
+  }
+  if (o.particles && c.output.vtk && (last || pl.particle_levels.count(L.g_level)))
+    write_particles(ctx.dir + "/" + layout::consolidated_particles_stem(L.g_level), w);
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << lab << " g: settlement " << L.settlement_m * 1e3 << " mm (Eq. 2 " << L.measured_m * 1e3
+      << " mm), K0 " << L.K0 << ", " << L.steps << " steps";
+  if (rest_window_steps > 0)
+    msg << " (surface moved " << L.rest_change_m * 1e6 << " um over the last "
+        << rest_window_steps << ")";
+  ctx.event(o.stage, msg.str());
+}
+
+// The run's result from its levels: the settlement curve against Eq. 2 and the power laws
+// through the incremental moduli.
+void finish_result(ConsolidateResult& r, const LevelState& p, const ConsolidateOptions& o,
+                   const World& w) {
   r.levels = p.records;
   r.column_removed = p.column_removed;
   r.column_servo_steps = p.column_servo_steps;
@@ -747,36 +678,113 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     if (o.save_specimens) r.specimens.push_back(layout::consolidated_specimen_name(L.g_level));
   }
   r.final_state_hash = w.state_hash();
-  {
-    std::vector<double> num, meas, s, m, me;
-    for (std::size_t k = 1; k < r.levels.size(); ++k) {
-      num.push_back(r.levels[k].settlement_m);
-      meas.push_back(r.levels[k].measured_m);
-      s.push_back(r.levels[k].M_sigma_kPa);
-      m.push_back(r.levels[k].M_kPa);
-      me.push_back(r.levels[k].M_eq2_kPa);
-    }
-    r.error = analysis::settlement_error(num, meas);
-    r.modulus_fit = analysis::fit_modulus_power_law(s, m);
-    r.eq2_modulus_fit = analysis::fit_modulus_power_law(s, me);
+  std::vector<double> num, meas, s, m, me;
+  for (std::size_t k = 1; k < r.levels.size(); ++k) {
+    num.push_back(r.levels[k].settlement_m);
+    meas.push_back(r.levels[k].measured_m);
+    s.push_back(r.levels[k].M_sigma_kPa);
+    m.push_back(r.levels[k].M_kPa);
+    me.push_back(r.levels[k].M_eq2_kPa);
   }
+  r.error = analysis::settlement_error(num, meas);
+  r.modulus_fit = analysis::fit_modulus_power_law(s, m);
+  r.eq2_modulus_fit = analysis::fit_modulus_power_law(s, me);
+}
 
+void write_run_outputs(const ExperimentConfig& c, const ConsolidateOptions& o,
+                       const StageContext& ctx, const ConsolidatePlan& pl,
+                       const ConsolidateResult& r, const World& w) {
   write_level_csv(ctx.dir + "/consolidation.csv", r.levels);
   if (o.figures && c.output.figures) {
     draw_settlement(ctx.dir + "/settlement", r);
     if (r.levels.size() > 1) draw_modulus(ctx.dir + "/modulus", r);
     std::vector<std::size_t> which;
     for (std::size_t k = 0; k < r.levels.size(); ++k)
-      if (k == 0 || k + 1 == r.levels.size() || particle_levels.count(r.levels[k].g_level))
+      if (k == 0 || k + 1 == r.levels.size() || pl.particle_levels.count(r.levels[k].g_level))
         which.push_back(k);
-    draw_profiles(ctx.dir + "/stress_profile", r, which, K0_eq8);
+    draw_profiles(ctx.dir + "/stress_profile", r, which, pl.K0_eq8);
   }
   if (o.particles && c.output.vtk)
     draw_bed(ctx.dir + "/bed_" + g_label(r.levels.back().g_level) + "g", w,
              "Bed at " + g_label(r.levels.back().g_level) + " g (" + std::to_string(w.size()) +
                  " disks), marker layers");
+}
+
+}  // namespace
+
+ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
+                                  const ConsolidateOptions& o) {
+  const double t0 = wall_seconds();
+  std::filesystem::create_directories(ctx.dir);
+  const ConsolidationConfig& cc = c.consolidation;
+  if (cc.g_levels.empty()) throw InputError("consolidation.g_levels is empty");
+  ConsolidateResult r;
+  World bed;
+  const ConsolidatePlan pl = plan_consolidation(c, o, r, bed);
+  const std::string where = ctx.dir + "/" + o.stage;
+
+  const StageProfiler profiler(ctx, o.stage);
+  Checkpointer ckpt(ctx, kStage, kStage);
+  LevelState p;
+  World w;
+  if (auto payload = ckpt.load()) {
+    p = resume_from<LevelState>(*payload, w, ctx.dir + "/consolidate.ckpt", kStage);
+    check_resumed(p, cc, where, ctx.dir);
+    ctx.event(o.stage, "resumed at step " + std::to_string(w.step_count()) + ", level " +
+                           std::to_string(p.next_level + 1) + " of " + std::to_string(cc.g_levels.size()));
+  } else {
+    w = std::move(bed);
+    if (o.column_width_m > 0) cut_and_servo_column(c, o, r, pl, w, p, ctx);
+  }
+  w.set_threads(c.threads);
+  w.set_profile(profiler.get());
+  r.disks = static_cast<long>(w.size());
+
+  SettleOptions so = settle_options(c.specimen, r.stiffness, guard_box(pl.left, pl.right, 0.0, pl.top));
+  double level_t0 = wall_seconds() - p.level_seconds;
+  auto save_now = [&](bool force) {
+    ckpt.maybe([&] {
+      p.level_seconds = wall_seconds() - level_t0;
+      return checkpoint_payload(p, w);
+    }, w.step_count(), force);
+  };
+  for (std::size_t k = p.next_level; k < cc.g_levels.size(); ++k) {
+    const double g = cc.g_levels[k];
+    if (!p.started) {
+      start_level(w, g, r, so, cc, p);
+      level_t0 = wall_seconds();
+    }
+    // at rest by the unbalanced-force ratio and, when asked, by the surface over a window
+    RestCriterion rest;
+    rest.window_steps = p.rest_window_steps;
+    rest.tol = cc.rest_tol_m;
+    rest.measure = [&pl](const World& ww) { return mean_surface_m(ww, pl.win); };
+    rest.last = p.rest_last;
+    so.rest = &rest;
+    so.stage = o.stage + " " + g_label(g) + " g";
+    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+    const SettleResult sr = settle(w, so, ctx, [&](long) {
+      p.rest_last = rest.last;
+      save_now(false);
+    });
+    if (ctx.progress) ctx.progress->end();
+    so.rest = nullptr;
+    p.rest_last = rest.last;
+
+    LevelMeasure m = measure_level(c, r, pl, w, g, p, sr, rest.change);
+    m.L.seconds = wall_seconds() - level_t0;
+    write_level_outputs(c, o, ctx, pl, w, m, k + 1 == cc.g_levels.size(), p.rest_window_steps);
+    p.records.push_back(m.L);
+    p.profiles.push_back(std::move(m.profile));
+    p.next_level = k + 1;
+    p.started = false;
+    p.level_seconds = 0;
+    save_now(true);
+  }
+  finish_result(r, p, o, w);
+  write_run_outputs(c, o, ctx, pl, r, w);
   r.seconds = wall_seconds() - t0;
-  write_summary(ctx.dir + "/summary.json", c, r, spath, K0_eq8);
+  write_summary(ctx.dir + "/summary.json", c, r, pl.specimen_path, pl.K0_eq8);
   // the experiment's own consolidation (not a calibration point, a column or another bed)
   // says it is finished, for the study to reuse
   if (!o.stiffness && o.column_width_m <= 0 && o.specimen_path.empty())

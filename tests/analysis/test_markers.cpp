@@ -118,3 +118,13 @@ TEST(Markers, LayerPointsRemoveTheInitialRoughness) {
   EXPECT_NEAR(raw.y_m.front(), 0.06 + 0.0015 + 0.003, 1e-15);  // k = 39 is odd
   EXPECT_TRUE(layer_points(x0, y0, x1, y1, tag, 9).x_m.empty());
 }
+
+TEST(Markers, TopLayerMeanElevationInTheWindow) {
+  const std::vector<double> x = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};
+  const std::vector<double> y = {0.02, 0.04, 0.041, 0.043, 0.02, 0.05};
+  const std::vector<int> tag = {1, 2, 2, 2, 1, 2};
+  // layer 2 in [0.1, 0.3]: (0.04 + 0.041 + 0.043) / 3; the disk at x = 0.5 is outside
+  EXPECT_NEAR(top_marker_mean_y(x, y, tag, 0.1, 0.3), (0.04 + 0.041 + 0.043) / 3.0, 1e-15);
+  EXPECT_TRUE(std::isnan(top_marker_mean_y(x, y, std::vector<int>(6, 0), 0.0, 1.0)));  // no layers
+  EXPECT_TRUE(std::isnan(top_marker_mean_y(x, y, tag, 0.6, 0.9)));  // none of the top layer there
+}

@@ -204,3 +204,38 @@ TEST(Stress, VerticalProfileMatchesGeostaticAndK0) {
   EXPECT_THROW(vertical_stress_profile(L.c, L.x, L.y, L.r, {}, ys, 8 * d, surface, gamma, N),
                std::invalid_argument);
 }
+
+TEST(StressProfile, ElevationsFromBelowTheSurfaceToAboveTheBase) {
+  // surface 0.2 m, circles of 0.01 m: centres 0.19 .. 0.01, top first, evenly spaced
+  const std::vector<double> y = profile_elevations(0.2, 0.01, 5);
+  ASSERT_EQ(y.size(), 5u);
+  EXPECT_DOUBLE_EQ(y.front(), 0.19);
+  EXPECT_NEAR(y.back(), 0.01, 1e-15);
+  for (std::size_t k = 1; k < y.size(); ++k) EXPECT_NEAR(y[k - 1] - y[k], 0.045, 1e-15);
+  EXPECT_EQ(profile_elevations(0.2, 0.01, 1), std::vector<double>{0.1});  // one: the middle
+  // a bed thinner than two radii: every circle at one radius
+  for (double v : profile_elevations(0.015, 0.01, 3)) EXPECT_DOUBLE_EQ(v, 0.01);
+}
+
+TEST(StressProfile, SummaryUsesTheDeepSamplesOnly) {
+  auto sample = [](double depth, double sv, double geo, double k0) {
+    StressSample s;
+    s.depth_m = depth, s.sigma_v_kPa = sv, s.geostatic_kPa = geo, s.K0 = k0;
+    return s;
+  };
+  const std::vector<StressSample> s = {
+      sample(0.005, 100.0, 1.0, 9.0),   // too shallow: left out
+      sample(0.02, 11.0, 10.0, 0.4),    // +10 %, +1 kPa
+      sample(0.05, 18.0, 20.0, 0.6),    // -10 %, -2 kPa
+      sample(0.08, kNaN, 30.0, 0.5),    // no sigma_v: left out
+      sample(0.09, 30.0, 0.0, 0.5),     // no geostatic stress: left out
+  };
+  const ProfileSummary p = summarize_profile(s, 0.02);
+  EXPECT_EQ(p.samples, 2u);
+  EXPECT_DOUBLE_EQ(p.K0, 0.5);
+  EXPECT_NEAR(p.error_rel, 0.1, 1e-12);
+  EXPECT_NEAR(p.error_kPa, std::sqrt((1.0 + 4.0) / 2.0), 1e-12);
+  const ProfileSummary none = summarize_profile(s, 1.0);
+  EXPECT_EQ(none.samples, 0u);
+  EXPECT_TRUE(std::isnan(none.K0) && std::isnan(none.error_rel) && std::isnan(none.error_kPa));
+}
