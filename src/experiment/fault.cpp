@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -356,144 +357,137 @@ FaultResult read_fault_result(const std::string& dir) {
   return r;
 }
 
-FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const StageContext& ctx) {
-  const double t0 = wall_seconds();
-  fs::create_directories(ctx.dir);
-  const double N = o.g_level;
-  const std::string stage = fault_dir_name(N);
-  const std::string fp = stage_fingerprint(c, Stage::Fault);
-  if (fault_finished(ctx.dir, fp) && o.specimen.empty()) {
-    FaultResult r = read_fault_result(ctx.dir);
-    ctx.event(stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
-    return r;
-  }
-  if (forget_stage_done(ctx.dir)) {  // another experiment's run, or a forced rerun
-    ctx.event(stage, "the finished run in " + ctx.dir + " is not this experiment's: rerunning");
-  }
-  const DepthStiffness law = depth_stiffness_from(c.contact);
-  double ux = 0, uy = 0;
-  block_direction(c.fault.dip_deg, c.fault.sense, ux, uy);
-  const std::vector<CapturePlan> plan = capture_plan(c.fault);
-  const std::vector<double> scan_x =
-      analysis::uniform_samples(c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
+namespace {
 
-  FaultResult r;
-  r.g_level = N;
-  r.dir = ctx.dir;
-  r.dip_deg = c.fault.dip_deg;
-  r.sense = c.fault.sense;
-  r.scan_x_m = scan_x;
-  r.bed = o.specimen.empty() ? find_fault_bed(c.output.dir, N) : o.specimen;
+// What a fault run is, fixed at its start.
+struct FaultPlan {
+  double N = 0;                    // the g-level
+  std::string stage;               // fault-<N>g, in messages
+  std::string fp;                  // the stage fingerprint
+  DepthStiffness law;
+  double ux = 0, uy = 0;           // the block's direction of motion
+  std::vector<CapturePlan> captures;
+  std::vector<double> scan_x;      // the surface scan's samples
+};
 
-  const StageProfiler prof(ctx, stage);
-  Checkpointer ckpt(ctx, "fault", "fault");
-  World w;
-  FaultProgress p;
+FaultPlan plan_fault(const ExperimentConfig& c, double N) {
+  FaultPlan pl;
+  pl.N = N;
+  pl.stage = fault_dir_name(N);
+  pl.fp = stage_fingerprint(c, Stage::Fault);
+  pl.law = depth_stiffness_from(c.contact);
+  block_direction(c.fault.dip_deg, c.fault.sense, pl.ux, pl.uy);
+  pl.captures = capture_plan(c.fault);
+  pl.scan_x = analysis::uniform_samples(c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
+  return pl;
+}
+
+// The world and progress of the run: from its checkpoint, or its bed with wall 5 for this run's
+// sense, dip and throw (the bed was made in a container of its own stages' making: reverse,
+// and the dip and throw of whatever experiment generated it).
+void load_or_resume(const ExperimentConfig& c, const FaultPlan& pl, const StageContext& ctx,
+                    const Checkpointer& ckpt, FaultResult& r, FaultProgress& p, World& w) {
   if (auto payload = ckpt.load()) {
     p = resume_from<FaultProgress>(*payload, w, ctx.dir + "/fault.ckpt", kStage);
     r.resumed = true;
-    ctx.event(stage, "resumed at step " + std::to_string(w.step_count()) + ", phase " +
-                         std::to_string(p.phase) + ", " + std::to_string(p.captures.size()) +
-                         " captures done");
-  } else {
-    SpecimenInfo info;
-    w = load_specimen(r.bed, &info);
-    ctx.event(stage, "bed " + r.bed + " (" + std::to_string(w.size()) + " disks, at " +
-                         g_label(info.g_level) + " g)");
-    p.from_g = info.g_level;
-    p.phase = std::fabs(info.g_level - N) <= 1e-9 ? 2 : 1;
-    // the bed was made in a container of its own stages' making (reverse, and the dip and
-    // throw of whatever experiment generated it): wall 5 for this run's sense, dip and throw
-    ContainerGeometry g = container_from(c, 1.0);
-    g.sense = c.fault.sense;
-    install_fault_face(w, g);
+    ctx.event(pl.stage, "resumed at step " + std::to_string(w.step_count()) + ", phase " +
+                            std::to_string(p.phase) + ", " + std::to_string(p.captures.size()) +
+                            " captures done");
+    return;
   }
-  w.set_threads(c.threads);
-  w.set_profile(prof.get());
-  r.disks = static_cast<long>(w.size());
+  SpecimenInfo info;
+  w = load_specimen(r.bed, &info);
+  ctx.event(pl.stage, "bed " + r.bed + " (" + std::to_string(w.size()) + " disks, at " +
+                          g_label(info.g_level) + " g)");
+  p.from_g = info.g_level;
+  p.phase = std::fabs(info.g_level - pl.N) <= 1e-9 ? 2 : 1;
+  ContainerGeometry g = container_from(c, 1.0);
+  g.sense = c.fault.sense;
+  install_fault_face(w, g);
+}
 
-  // checks at absolute multiples of this many steps (fixed at the start: saved in the payload)
-  if (p.check_every <= 0) {
-    p.check_every = o.check_every > 0 ? o.check_every : 200;
-    if (o.check_every <= 0 && c.contact.stiffness_refresh_s > 0) {
-      World probe = w;  // dt() may refresh the time step: on a copy
-      p.check_every = std::max(1L, std::lround(c.contact.stiffness_refresh_s / probe.dt()));
-    }
+// Checks at absolute multiples of this many steps (fixed at the start: saved in the payload).
+long checks_every(const ExperimentConfig& c, const FaultOptions& o, const World& w) {
+  long n = o.check_every > 0 ? o.check_every : 200;
+  if (o.check_every <= 0 && c.contact.stiffness_refresh_s > 0) {
+    World probe = w;  // dt() may refresh the time step: on a copy
+    n = std::max(1L, std::lround(c.contact.stiffness_refresh_s / probe.dt()));
   }
-  const long check_every = p.check_every;
-  r.check_every = check_every;
+  return n;
+}
 
+// The guard box: the container widened by the block's slip in every direction.
+GuardLimits fault_guards(const ExperimentConfig& c, const World& w, double uy) {
   const double slip = c.fault.throw_m / std::fabs(uy);
   double wall_top = 0;
   for (const Wall& wl : w.walls()) wall_top = std::max({wall_top, wl.ay, wl.by});
-  GuardLimits guards = guard_box(c.specimen.box_left_m - slip, c.specimen.box_right_m + slip,
-                                 -slip, wall_top + slip);
+  return guard_box(c.specimen.box_left_m - slip, c.specimen.box_right_m + slip, -slip, wall_top + slip);
+}
 
-  auto payload_of = [&] { return checkpoint_payload(p, w); };
-
-  // ----- phase 1: the bed to N g -----
-  if (p.phase == 1) {
-    const std::vector<double> levels = path_to_g(c.consolidation.g_levels, p.from_g, N);
-    SettleOptions so = settle_options(c.specimen, law, guards);
-    so.check_every = check_every;
-    for (; p.level < levels.size(); ++p.level) {
-      const double g = levels[p.level];
-      if (w.settings().g_level != g) set_bed_g_level(w, g, law);
-      so.stage = stage + ": settling at " + g_label(g) + " g";
-      if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
-      const SettleResult sr = settle(w, so, ctx, [&](long step) {
-        ckpt.maybe(payload_of, step);
-      });
-      p.steps_settle += sr.steps;
-      if (ctx.progress) ctx.progress->end();
-      ctx.event(stage, "settled at " + g_label(g) + " g in " + std::to_string(sr.steps) +
-                           " steps (ratio " + num(sr.ratio) + ")");
-    }
-    p.phase = 2;
+// Phase 1: a bed of another g-level brought to N g through the consolidation's levels.
+void bring_bed_to_g(const ExperimentConfig& c, const FaultPlan& pl, const StageContext& ctx,
+                    const GuardLimits& guards, World& w, FaultProgress& p,
+                    const std::function<void(long)>& save) {
+  const std::vector<double> levels = path_to_g(c.consolidation.g_levels, p.from_g, pl.N);
+  SettleOptions so = settle_options(c.specimen, pl.law, guards);
+  so.check_every = p.check_every;
+  for (; p.level < levels.size(); ++p.level) {
+    const double g = levels[p.level];
+    if (w.settings().g_level != g) set_bed_g_level(w, g, pl.law);
+    so.stage = pl.stage + ": settling at " + g_label(g) + " g";
+    if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
+    const SettleResult sr = settle(w, so, ctx, save);
+    p.steps_settle += sr.steps;
+    if (ctx.progress) ctx.progress->end();
+    ctx.event(pl.stage, "settled at " + g_label(g) + " g in " + std::to_string(sr.steps) +
+                            " steps (ratio " + num(sr.ratio) + ")");
   }
+  p.phase = 2;
+}
 
-  // ----- phase 2: faulting -----
-  if (!p.started) {
-    // the start of faulting: save the bed at N g, choose the speed
-    if (w.settings().g_level != N)  // a bed recorded at N g whose world says otherwise
-      set_bed_g_level(w, N, law);
-    save_specimen(ctx.dir + "/" + layout::kInitialSpecimen, w,
-                  fault_specimen_info(c, stage + "-initial", fp, N, w));
-    write_markers(ctx.dir + "/" + layout::markers_name(0.0), w, w);
-    if (c.output.vtk) write_particles(ctx.dir + "/" + layout::particles_stem(0.0), w);
-    p.speed = choose_fault_speed(c, w, N);
-    p.start_step = w.step_count();
-    p.start_time = w.time();
-    p.started = true;
-    ctx.event(stage, fmt::format("{} speed {:.4g} m/s ({}), inertial number {:.3g} (limit {:.3g}; "
-                                 "p = {:.4g} kPa at mid-depth, shear rate {:.4g} 1/s over a "
-                                 "{:.3g} mm band)",
-                                 p.speed.automatic ? "automatic" : "configured", p.speed.speed_m_s,
-                                 p.speed.limit, p.speed.inertial_number,
-                                 c.fault.max_inertial_number, p.speed.mean_stress_Pa * 1e-3,
-                                 p.speed.shear_rate_1_s, p.speed.band_width_m * 1e3));
-    if (!p.speed.automatic && p.speed.inertial_number > c.fault.max_inertial_number && ctx.log)
-      ctx.log->warning(stage, "the configured speed gives an inertial number above "
-                              "fault.max_inertial_number: the result may depend on the speed");
-    ckpt.maybe(payload_of, w.step_count(), true);
-  }
-  r.speed = p.speed;
-  r.steps_settle = p.steps_settle;
-  r.start_step = p.start_step;
+// The start of faulting: the bed at N g saved (the reference state of every displacement),
+// the speed chosen.
+void start_faulting(const ExperimentConfig& c, const FaultPlan& pl, const StageContext& ctx,
+                    World& w, FaultProgress& p) {
+  if (w.settings().g_level != pl.N)  // a bed recorded at N g whose world says otherwise
+    set_bed_g_level(w, pl.N, pl.law);
+  save_specimen(ctx.dir + "/" + layout::kInitialSpecimen, w,
+                fault_specimen_info(c, pl.stage + "-initial", pl.fp, pl.N, w));
+  write_markers(ctx.dir + "/" + layout::markers_name(0.0), w, w);
+  if (c.output.vtk) write_particles(ctx.dir + "/" + layout::particles_stem(0.0), w);
+  p.speed = choose_fault_speed(c, w, pl.N);
+  p.start_step = w.step_count();
+  p.start_time = w.time();
+  p.started = true;
+  ctx.event(pl.stage, fmt::format("{} speed {:.4g} m/s ({}), inertial number {:.3g} (limit {:.3g}; "
+                                  "p = {:.4g} kPa at mid-depth, shear rate {:.4g} 1/s over a "
+                                  "{:.3g} mm band)",
+                                  p.speed.automatic ? "automatic" : "configured", p.speed.speed_m_s,
+                                  p.speed.limit, p.speed.inertial_number,
+                                  c.fault.max_inertial_number, p.speed.mean_stress_Pa * 1e-3,
+                                  p.speed.shear_rate_1_s, p.speed.band_width_m * 1e3));
+  if (!p.speed.automatic && p.speed.inertial_number > c.fault.max_inertial_number && ctx.log)
+    ctx.log->warning(pl.stage, "the configured speed gives an inertial number above "
+                               "fault.max_inertial_number: the result may depend on the speed");
+}
 
+// Phase 2: the block moves at the chosen speed to the final throw.  Steps run to the next
+// check (guards, the Eq. 13 refresh, a checkpoint) or to the next capture's throw, whichever
+// is first; each capture scans the surface against the initial bed's and writes the markers.
+void drive_block(const ExperimentConfig& c, const FaultPlan& pl, const StageContext& ctx,
+                 const GuardLimits& guards, World& w, FaultProgress& p,
+                 const std::function<void(long)>& save) {
   const World w0 = load_specimen(ctx.dir + "/" + layout::kInitialSpecimen);
   const analysis::ScanOptions scan_opt = scan_options(w0);
-  const analysis::SurfaceScan s0 =
-      analysis::scan_surface(w0.x(), w0.y(), w0.radius(), scan_x, scan_opt);
-
-  const double v = p.speed.speed_m_s;
-  w.set_group_velocity(kBlockGroup, v * ux, v * uy);
+  const analysis::SurfaceScan s0 = analysis::scan_surface(w0.x(), w0.y(), w0.radius(), pl.scan_x, scan_opt);
+  const double v = p.speed.speed_m_s, uy = pl.uy;
+  w.set_group_velocity(kBlockGroup, v * pl.ux, v * uy);
   const double rate = v * std::fabs(uy);  // throw per second
   GuardHistory hist;
-  const std::string pstage = stage + ": faulting at " + g_label(N) + " g";
   if (ctx.progress)
-    ctx.progress->begin(pstage, w.step_count(), current_throw(w, uy) / c.fault.throw_m);
-
+    ctx.progress->begin(pl.stage + ": faulting at " + g_label(pl.N) + " g", w.step_count(),
+                        current_throw(w, uy) / c.fault.throw_m);
+  const std::vector<CapturePlan>& plan = pl.captures;
   auto capture = [&](std::size_t k) {
     const Profile::Scope timed(ctx.profile, "captures (surface scan, markers)");
     FaultCapture cap;
@@ -502,67 +496,69 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
     cap.step = w.step_count();
     cap.snapshot = plan[k].snapshot;
     w.group_reaction(kBlockGroup, cap.fx_N_per_m, cap.fy_N_per_m);
-    const analysis::SurfaceScan s =
-        analysis::scan_surface(w.x(), w.y(), w.radius(), scan_x, scan_opt);
-    cap.dy_m = analysis::surface_change(s, s0);
+    const analysis::SurfaceScan sc = analysis::scan_surface(w.x(), w.y(), w.radius(), pl.scan_x, scan_opt);
+    cap.dy_m = analysis::surface_change(sc, s0);
     write_markers(ctx.dir + "/" + layout::markers_name(cap.target_m), w0, w);
     if (cap.snapshot && c.output.vtk) write_particles(ctx.dir + "/" + layout::particles_stem(cap.target_m), w);
     p.captures.push_back(std::move(cap));
   };
-
-  for (;;) {
-    while (p.captures.size() < plan.size() &&
-           current_throw(w, uy) >= plan[p.captures.size()].throw_m - 1e-12)
+  auto capture_reached = [&](double h) {
+    while (p.captures.size() < plan.size() && h >= plan[p.captures.size()].throw_m - 1e-12)
       capture(p.captures.size());
-    if (p.captures.size() == plan.size()) break;
+    return p.captures.size() == plan.size();
+  };
+  const long check_every = p.check_every;
+  for (;;) {
+    if (capture_reached(current_throw(w, uy))) break;
     const long s = w.step_count();
     const long boundary = (s / check_every + 1) * check_every;
     const double remaining = plan[p.captures.size()].throw_m - current_throw(w, uy);
     const double per_step = rate * w.dt();
-    long need = static_cast<long>(std::ceil(remaining / per_step));
-    need = std::max(1L, need);
+    const long need = std::max(1L, static_cast<long>(std::ceil(remaining / per_step)));
     w.step(std::min(boundary - s, need));
-    if (w.step_count() == boundary) {
-      {
-        const Profile::Scope timed(ctx.profile, "guards");
-        check_world(w, guards, stage, &hist);
-      }
-      {
-        const Profile::Scope timed(ctx.profile, "stiffness refresh (Eq. 13)");
-        apply_depth_stiffness(w, law);
-      }
-      const double h = current_throw(w, uy);
-      if (ctx.progress) ctx.progress->throw_m(w.step_count(), h, c.fault.throw_m, c.specimen.height_m);
-      while (p.captures.size() < plan.size() &&
-             h >= plan[p.captures.size()].throw_m - 1e-12)
-        capture(p.captures.size());
-      if (p.captures.size() == plan.size()) break;
-      ckpt.maybe(payload_of, w.step_count());
+    if (w.step_count() != boundary) continue;
+    {
+      const Profile::Scope timed(ctx.profile, "guards");
+      check_world(w, guards, pl.stage, &hist);
     }
+    {
+      const Profile::Scope timed(ctx.profile, "stiffness refresh (Eq. 13)");
+      apply_depth_stiffness(w, pl.law);
+    }
+    const double h = current_throw(w, uy);
+    if (ctx.progress) ctx.progress->throw_m(w.step_count(), h, c.fault.throw_m, c.specimen.height_m);
+    if (capture_reached(h)) break;
+    save(w.step_count());
   }
   w.set_group_velocity(kBlockGroup, 0.0, 0.0);
   if (ctx.progress) ctx.progress->end();
+}
 
-  // ----- outputs -----
-  const double t_outputs = wall_seconds();
+void finish_result(FaultResult& r, const FaultProgress& p, const FaultPlan& pl, const World& w) {
+  r.speed = p.speed;
+  r.steps_settle = p.steps_settle;
+  r.start_step = p.start_step;
   r.captures = p.captures;
-  r.final_throw_m = current_throw(w, uy);
+  r.final_throw_m = current_throw(w, pl.uy);
   w.group_displacement(kBlockGroup, r.block_dx_m, r.block_dy_m);
   r.end_step = w.step_count();
   r.steps_fault = r.end_step - r.start_step;
   r.simulated_time_s = w.time() - p.start_time;
   r.state_hash = w.state_hash();
-  r.fingerprint = fp;
+  r.fingerprint = pl.fp;
+}
 
-  {  // profiles.csv: rows where every capture has a value (no gap)
+// profiles.csv (rows where every capture has a value: no gap), reaction.csv, particles.pvd.
+void write_capture_outputs(const ExperimentConfig& c, const StageContext& ctx, const FaultResult& r) {
+  {
     std::vector<std::string> cols = {"x_mm"};
     std::vector<std::vector<double>> data(1 + r.captures.size());
     for (const FaultCapture& k : r.captures) cols.push_back("dy_mm_at_" + throw_label(k.target_m));
-    for (std::size_t i = 0; i < scan_x.size(); ++i) {
+    for (std::size_t i = 0; i < r.scan_x_m.size(); ++i) {
       bool ok = true;
       for (const FaultCapture& k : r.captures) ok = ok && std::isfinite(k.dy_m[i]);
       if (!ok) continue;
-      data[0].push_back(scan_x[i] * 1e3);
+      data[0].push_back(r.scan_x_m[i] * 1e3);
       for (std::size_t k = 0; k < r.captures.size(); ++k)
         data[k + 1].push_back(r.captures[k].dy_m[i] * 1e3);
     }
@@ -588,16 +584,62 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
       }
     write_pvd(ctx.dir + "/particles.pvd", e);
   }
-  save_specimen(ctx.dir + "/" + layout::kFinalSpecimen, w, fault_specimen_info(c, stage, fp, N, w));
+}
+
+}  // namespace
+
+FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const StageContext& ctx) {
+  const double t0 = wall_seconds();
+  fs::create_directories(ctx.dir);
+  const FaultPlan pl = plan_fault(c, o.g_level);
+  if (fault_finished(ctx.dir, pl.fp) && o.specimen.empty()) {
+    ctx.event(pl.stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
+    return read_fault_result(ctx.dir);
+  }
+  if (forget_stage_done(ctx.dir))  // another experiment's run, or a forced rerun
+    ctx.event(pl.stage, "the finished run in " + ctx.dir + " is not this experiment's: rerunning");
+  FaultResult r;
+  r.g_level = pl.N;
+  r.dir = ctx.dir;
+  r.dip_deg = c.fault.dip_deg;
+  r.sense = c.fault.sense;
+  r.scan_x_m = pl.scan_x;
+  r.bed = o.specimen.empty() ? find_fault_bed(c.output.dir, pl.N) : o.specimen;
+
+  const StageProfiler prof(ctx, pl.stage);
+  Checkpointer ckpt(ctx, kStage, kStage);
+  World w;
+  FaultProgress p;
+  load_or_resume(c, pl, ctx, ckpt, r, p, w);
+  w.set_threads(c.threads);
+  w.set_profile(prof.get());
+  r.disks = static_cast<long>(w.size());
+  if (p.check_every <= 0) p.check_every = checks_every(c, o, w);
+  r.check_every = p.check_every;
+  const GuardLimits guards = fault_guards(c, w, pl.uy);
+  auto payload_of = [&] { return checkpoint_payload(p, w); };
+  auto save = [&](long step) { ckpt.maybe(payload_of, step); };
+
+  if (p.phase == 1) bring_bed_to_g(c, pl, ctx, guards, w, p, save);
+  if (!p.started) {
+    start_faulting(c, pl, ctx, w, p);
+    ckpt.maybe(payload_of, w.step_count(), true);
+  }
+  drive_block(c, pl, ctx, guards, w, p, save);
+
+  const double t_outputs = wall_seconds();
+  finish_result(r, p, pl, w);
+  write_capture_outputs(c, ctx, r);
+  save_specimen(ctx.dir + "/" + layout::kFinalSpecimen, w, fault_specimen_info(c, pl.stage, pl.fp, pl.N, w));
   r.seconds = wall_seconds() - t0;
   write_fault_summary(c, r);
-  write_stage_done(ctx.dir, kStage, fp, r);
+  write_stage_done(ctx.dir, kStage, pl.fp, r);
   ckpt.remove();
   if (ctx.profile) ctx.profile->add("outputs (files, figures)", wall_seconds() - t_outputs);
   prof.finish();
-  ctx.event(stage, fmt::format("done: throw {:.3f} mm in {} steps ({:.4g} s simulated), {} captures",
-                               r.final_throw_m * 1e3, r.steps_fault, r.simulated_time_s,
-                               r.captures.size()));
+  ctx.event(pl.stage, fmt::format("done: throw {:.3f} mm in {} steps ({:.4g} s simulated), {} captures",
+                                  r.final_throw_m * 1e3, r.steps_fault, r.simulated_time_s,
+                                  r.captures.size()));
   return r;
 }
 
