@@ -112,4 +112,17 @@ HorizontalStrain horizontal_strain(Values x0_m, Values x1_m, Values sample_x_m,
   return h;
 }
 
+StrainExtremes strain_extremes(const HorizontalStrain& hs, double x_min_m, double x_max_m) {
+  StrainExtremes r;
+  for (std::size_t i = 0; i < hs.x_m.size(); ++i) {
+    const double e = hs.strain[i];
+    if (!std::isfinite(e) || hs.x_m[i] < x_min_m || hs.x_m[i] > x_max_m) continue;
+    if (!std::isfinite(r.max_extension) || e > r.max_extension)
+      r.max_extension = e, r.x_max_extension_m = hs.x_m[i];
+    if (!std::isfinite(r.max_shortening) || e < r.max_shortening)
+      r.max_shortening = e, r.x_max_shortening_m = hs.x_m[i];
+  }
+  return r;
+}
+
 }  // namespace scarp::analysis

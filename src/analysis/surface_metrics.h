@@ -82,4 +82,13 @@ HorizontalStrain horizontal_strain(Values x0_m, Values x1_m, Values sample_x_m,
                                    std::span<const std::size_t> disks = {},
                                    Weighting w = Weighting::Tricube);
 
+// The extremes of the horizontal strain between x_min_m and x_max_m (inclusive): the largest
+// extension (max strain) and the largest shortening (min strain) with their x; NaN when no
+// finite strain lies there.  The first sample wins a tie.
+struct StrainExtremes {
+  double max_extension = kNaN, x_max_extension_m = kNaN;
+  double max_shortening = kNaN, x_max_shortening_m = kNaN;
+};
+StrainExtremes strain_extremes(const HorizontalStrain& hs, double x_min_m, double x_max_m);
+
 }  // namespace scarp::analysis

@@ -520,29 +520,13 @@ Json zone_json(const RunAnalysis& a) {
 
 }  // namespace
 
-RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir, bool figures,
-                              const StageContext* ctx) {
-  const std::string initial = dir + "/" + layout::kInitialSpecimen;
-  const std::string final_bed = dir + "/" + layout::kFinalSpecimen;
-  if (!fs::exists(initial) || !fs::exists(final_bed) ||
-      !fs::exists(dir + "/" + layout::kProfiles))
-    throw InputError(dir + ": not a finished fault run (needs initial.scarp, specimen.scarp and "
-                           "profiles.csv; run scarp fault first)");
-  RunAnalysis a;
-  a.dir = dir;
-  SpecimenInfo i0, i1;
-  const World w0 = load_specimen(initial, &i0);
-  const World w1 = load_specimen(final_bed, &i1);
-  a.g_level = i1.g_level;
-  a.height_m = c.specimen.height_m;
-  a.dip_deg = c.fault.dip_deg;
-  const double N = a.g_level;
-  double dmax = 0;
-  for (double r : w1.radius()) dmax = std::max(dmax, 2.0 * r);
-  a.windows = analysis_windows(c, dmax);
-  const AnalysisWindows& win = a.windows;
+namespace {
 
-  // ----- surface -----
+// The surface: every capture's profile metrics (kept only where the profile reached both
+// windows), the force on the block, and when the rupture outcropped.
+void analyze_surface(const std::string& dir, const World& w1,
+                     double dmax, RunAnalysis& a, const StageContext* ctx) {
+  const AnalysisWindows& win = a.windows;
   a.profiles = read_profiles(dir);
   if (fs::exists(dir + "/reaction.csv")) {
     const CsvTable r = read_csv(dir + "/reaction.csv", {"throw_mm", "fx_N_per_m", "fy_N_per_m"});
@@ -554,7 +538,6 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   double ddx = 0, ddy = 0;
   w1.group_displacement(kBlockGroup, ddx, ddy);
   a.final_throw_m = std::fabs(ddy);
-  // every capture's metrics, kept only where the profile reached both windows
   for (std::size_t k = 0; k < a.profiles.dy_m.size(); ++k) {
     const auto& dy = a.profiles.dy_m[k];
     a.checked.push_back(analysis::check_windows(win.placed, win.geometry, a.profiles.x_m, dy,
@@ -577,9 +560,16 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   if (!a.not_measured.empty() && ctx)
     ctx->event("analyze", fs::path(dir).filename().string() + ": surface metrics not measured: " +
                               a.not_measured);
+}
 
-  // ----- marker layers, distortion zone -----
-  const Matched m = match_states(w0, w1);
+// Inside the bed: the marker layers' hinges and the distortion zone, the surface's horizontal
+// strain, the disks' shear strain and rotation, and the band from the strain field.
+struct DiskFields {
+  std::vector<double> shear, rotation_deg;  // per matched disk (NaN: no strain)
+};
+DiskFields analyze_interior(const ExperimentConfig& c, const World& w0, const Matched& m,
+                            RunAnalysis& a) {
+  const AnalysisWindows& win = a.windows;
   const std::vector<double> grid =
       analysis::uniform_samples(win.hinges.x_min_m, win.hinges.x_max_m, win.hinge_grid_m);
   a.hinges = analysis::layer_hinges_from_disks(m.x0, m.y0, m.x1, m.y1, m.tag, grid, win.hinges);
@@ -589,93 +579,91 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   a.curves_over_footwall =
       std::isfinite(a.zone.near_surface_dip_deg) && a.zone.near_surface_dip_deg < a.dip_deg;
 
-  // ----- horizontal strain of the surface -----
   const std::vector<double> scan_x = analysis::uniform_samples(
       c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
-  {
-    const analysis::SurfaceScan s0 = analysis::scan_surface(m.x0, m.y0, m.r, scan_x, scan_options(w0));
-    const std::vector<std::size_t> top = analysis::surface_disks(s0);
-    const analysis::HorizontalStrain hs = analysis::horizontal_strain(
-        m.x0, m.x1, scan_x, win.metrics.smoothing_half_width_m, top);
-    for (std::size_t i = 0; i < hs.x_m.size(); ++i) {
-      const double e = hs.strain[i];
-      if (!std::isfinite(e) || hs.x_m[i] < win.hinges.x_min_m || hs.x_m[i] > win.hinges.x_max_m)
-        continue;
-      if (!std::isfinite(a.max_extension) || e > a.max_extension)
-        a.max_extension = e, a.x_max_extension_m = hs.x_m[i];
-      if (!std::isfinite(a.max_shortening) || e < a.max_shortening)
-        a.max_shortening = e, a.x_max_shortening_m = hs.x_m[i];
-    }
-  }
+  const analysis::SurfaceScan s0 = analysis::scan_surface(m.x0, m.y0, m.r, scan_x, scan_options(w0));
+  const analysis::StrainExtremes ex = analysis::strain_extremes(
+      analysis::horizontal_strain(m.x0, m.x1, scan_x, win.metrics.smoothing_half_width_m,
+                                  analysis::surface_disks(s0)),
+      win.hinges.x_min_m, win.hinges.x_max_m);
+  a.max_extension = ex.max_extension, a.x_max_extension_m = ex.x_max_extension_m;
+  a.max_shortening = ex.max_shortening, a.x_max_shortening_m = ex.x_max_shortening_m;
 
-  // ----- shear strain, rotation -----
   const std::vector<analysis::DiskStrain> ds =
       analysis::disk_strain(m.x0, m.y0, m.x1, m.y1, win.strain_cutoff_m);
-  std::vector<double> shear(ds.size()), rot(ds.size());
+  DiskFields f;
+  f.shear.resize(ds.size());
+  f.rotation_deg.resize(ds.size());
   for (std::size_t i = 0; i < ds.size(); ++i) {
-    shear[i] = ds[i].ok ? ds[i].shear : kNaN;
-    rot[i] = (m.th1[i] - m.th0[i]) * 180.0 / std::numbers::pi;
+    f.shear[i] = ds[i].ok ? ds[i].shear : kNaN;
+    f.rotation_deg[i] = (m.th1[i] - m.th0[i]) * 180.0 / std::numbers::pi;
     if (ds[i].ok && (!std::isfinite(a.max_shear_strain) || ds[i].shear > a.max_shear_strain))
       a.max_shear_strain = ds[i].shear;
   }
-  {  // the band from the strain field, in slabs at the marker layers' elevations (not the surface's)
-    analysis::BandOptions bo;
-    for (double y = c.specimen.marker_spacing_m; y < c.specimen.height_m - 0.5 * c.specimen.marker_spacing_m;
-         y += c.specimen.marker_spacing_m)
-      bo.elevations_m.push_back(y);
-    bo.x_min_m = win.hinges.x_min_m;
-    bo.x_max_m = win.hinges.x_max_m;
-    a.band = analysis::band_from_strain(m.x1, m.y1, shear, bo);
-  }
+  // the band from the strain field, in slabs at the marker layers' elevations (not the surface's)
+  analysis::BandOptions bo;
+  for (double y = c.specimen.marker_spacing_m; y < c.specimen.height_m - 0.5 * c.specimen.marker_spacing_m;
+       y += c.specimen.marker_spacing_m)
+    bo.elevations_m.push_back(y);
+  bo.x_min_m = win.hinges.x_min_m;
+  bo.x_max_m = win.hinges.x_max_m;
+  a.band = analysis::band_from_strain(m.x1, m.y1, f.shear, bo);
+  return f;
+}
 
-  // ----- measured profiles -----
-  if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv)) {
-    for (MeasuredProfile& mp : read_measured_profiles(c.output.measured_profiles_csv)) {
-      if (std::fabs(mp.g_level - N) > 1e-6) continue;
-      for (std::size_t k = 0; k < a.profiles.target_m.size(); ++k) {
-        if (std::fabs(a.profiles.target_m[k] - mp.throw_m) > 1e-4) continue;
-        MeasuredComparison mc;
-        mc.throw_m = mp.throw_m;
-        // the simulated profile at the measured x (measured values are finite: checked at load)
-        const analysis::ProfileMisfit fit =
-            analysis::profile_misfit(mp.x_m, mp.dy_m, a.profiles.x_m, a.profiles.dy_m[k]);
-        mc.rms_m = fit.rms_m;
-        mc.max_abs_m = fit.max_abs_m;
-        mc.points = fit.points;
-        a.measured.push_back(mc);
-        break;
-      }
-      a.measured_profiles.push_back(std::move(mp));
+// The simulated profiles against output.measured_profiles_csv at this g-level's throws.
+void compare_measured(const ExperimentConfig& c, RunAnalysis& a) {
+  if (c.output.measured_profiles_csv.empty() || !fs::exists(c.output.measured_profiles_csv)) return;
+  const double N = a.g_level;
+  for (MeasuredProfile& mp : read_measured_profiles(c.output.measured_profiles_csv)) {
+    if (std::fabs(mp.g_level - N) > 1e-6) continue;
+    for (std::size_t k = 0; k < a.profiles.target_m.size(); ++k) {
+      if (std::fabs(a.profiles.target_m[k] - mp.throw_m) > 1e-4) continue;
+      MeasuredComparison mc;
+      mc.throw_m = mp.throw_m;
+      // the simulated profile at the measured x (measured values are finite: checked at load)
+      const analysis::ProfileMisfit fit =
+          analysis::profile_misfit(mp.x_m, mp.dy_m, a.profiles.x_m, a.profiles.dy_m[k]);
+      mc.rms_m = fit.rms_m;
+      mc.max_abs_m = fit.max_abs_m;
+      mc.points = fit.points;
+      a.measured.push_back(mc);
+      break;
     }
+    a.measured_profiles.push_back(std::move(mp));
   }
+}
 
-  // ----- figures -----
-  const std::string out = dir + "/" + layout::kRunAnalysis;
-  fs::create_directories(out);
-  if (figures) {
-    const std::string g = g_label(N);
-    fig_profiles(out + "/fig8_profiles", a, c, false);
-    fig_profiles(out + "/fig17_profiles_snapshots", a, c, true);
-    fig_markers(out + "/fig19_markers_zone", a, m, w1, c);
-    const auto [x0, x1] = closeup_mm(c);
-    draw_bed(out + "/bed_layers", w1,
-             "Faulted bed at " + g + " g, h = " + throw_text(a.final_throw_m) +
-                 ", coloured by marker layer",
-             {x0, x1});
-    fig_disk_values(out + "/bed_shear_strain", "Shear strain since the start of faulting, " + g + " g",
-                    m, shear, "shear strain", false, c, wall_lines_mm(w1));
-    fig_disk_values(out + "/bed_rotation", "Disk rotation since the start of faulting, " + g + " g",
-                    m, rot, "rotation (°)", true, c, wall_lines_mm(w1));
-    if (!a.reaction_throw_m.empty()) fig_reaction(out + "/reaction", a);
-    if (!a.metrics.empty()) fig_metrics(out + "/surface_metrics", a);
-    a.figures = {"analysis/fig8_profiles", "analysis/fig17_profiles_snapshots",
-                 "analysis/fig19_markers_zone", "analysis/bed_layers",
-                 "analysis/bed_shear_strain", "analysis/bed_rotation"};
-    if (!a.reaction_throw_m.empty()) a.figures.push_back("analysis/reaction");
-    if (!a.metrics.empty()) a.figures.push_back("analysis/surface_metrics");
-  }
+void write_run_figures(const ExperimentConfig& c, const std::string& out, const Matched& m,
+                       const World& w1, const DiskFields& f, RunAnalysis& a) {
+  const double N = a.g_level;
+  const std::vector<double>& shear = f.shear;
+  const std::vector<double>& rot = f.rotation_deg;
+  const std::string g = g_label(N);
+  fig_profiles(out + "/fig8_profiles", a, c, false);
+  fig_profiles(out + "/fig17_profiles_snapshots", a, c, true);
+  fig_markers(out + "/fig19_markers_zone", a, m, w1, c);
+  const auto [x0, x1] = closeup_mm(c);
+  draw_bed(out + "/bed_layers", w1,
+           "Faulted bed at " + g + " g, h = " + throw_text(a.final_throw_m) +
+               ", coloured by marker layer",
+           {x0, x1});
+  fig_disk_values(out + "/bed_shear_strain", "Shear strain since the start of faulting, " + g + " g",
+                  m, shear, "shear strain", false, c, wall_lines_mm(w1));
+  fig_disk_values(out + "/bed_rotation", "Disk rotation since the start of faulting, " + g + " g",
+                  m, rot, "rotation (°)", true, c, wall_lines_mm(w1));
+  if (!a.reaction_throw_m.empty()) fig_reaction(out + "/reaction", a);
+  if (!a.metrics.empty()) fig_metrics(out + "/surface_metrics", a);
+  a.figures = {"analysis/fig8_profiles", "analysis/fig17_profiles_snapshots",
+               "analysis/fig19_markers_zone", "analysis/bed_layers",
+               "analysis/bed_shear_strain", "analysis/bed_rotation"};
+  if (!a.reaction_throw_m.empty()) a.figures.push_back("analysis/reaction");
+  if (!a.metrics.empty()) a.figures.push_back("analysis/surface_metrics");
+}
 
-  // ----- summary.json -----
+Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
+  const double N = a.g_level;
+  const AnalysisWindows& win = a.windows;
   Json j = Json::object();
   j.set("stage", "analyze");
   j.set("g_level", N);
@@ -783,7 +771,40 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   std::vector<std::string> figs;
   for (const std::string& f : a.figures) figs.push_back(f.substr(std::string("analysis/").size()));
   j.set("figures", Json::array(figs));
-  write_json(out + "/summary.json", j);
+  return j;
+}
+
+}  // namespace
+
+RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir, bool figures,
+                              const StageContext* ctx) {
+  const std::string initial = dir + "/" + layout::kInitialSpecimen;
+  const std::string final_bed = dir + "/" + layout::kFinalSpecimen;
+  if (!fs::exists(initial) || !fs::exists(final_bed) ||
+      !fs::exists(dir + "/" + layout::kProfiles))
+    throw InputError(dir + ": not a finished fault run (needs initial.scarp, specimen.scarp and "
+                           "profiles.csv; run scarp fault first)");
+  RunAnalysis a;
+  a.dir = dir;
+  SpecimenInfo i0, i1;
+  const World w0 = load_specimen(initial, &i0);
+  const World w1 = load_specimen(final_bed, &i1);
+  a.g_level = i1.g_level;
+  a.height_m = c.specimen.height_m;
+  a.dip_deg = c.fault.dip_deg;
+  double dmax = 0;
+  for (double r : w1.radius()) dmax = std::max(dmax, 2.0 * r);
+  a.windows = analysis_windows(c, dmax);
+
+  analyze_surface(dir, w1, dmax, a, ctx);
+  const Matched m = match_states(w0, w1);
+  const DiskFields f = analyze_interior(c, w0, m, a);
+  compare_measured(c, a);
+
+  const std::string out = dir + "/" + layout::kRunAnalysis;
+  fs::create_directories(out);
+  if (figures) write_run_figures(c, out, m, w1, f, a);
+  write_json(out + "/summary.json", run_summary_json(a, dir));
   if (ctx)
     ctx->event("analyze", fs::path(dir).filename().string() + ": band width " +
                               std::to_string(a.zone.mean_band_width_m * 1e3) + " mm, " +

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "analysis/surface_metrics.h"
 
 using namespace scarp::analysis;
@@ -114,4 +116,24 @@ TEST(SurfaceMetrics, BumpsOutsideTheZoneDoNotMoveItsEdges) {
   EXPECT_NEAR(m.plateau_uplift_m, P, 0.03 * P);
   EXPECT_NEAR(m.zone_start_x_m, x0 - z * w, 3e-3);
   EXPECT_NEAR(m.zone_end_x_m, x0 + z * w, 3e-3);
+}
+
+TEST(HorizontalStrain, ExtremesInsideTheWindowOnly) {
+  HorizontalStrain hs;
+  hs.x_m = {-0.2, -0.1, 0.0, 0.1, 0.2, 0.3};
+  hs.strain = {0.9, 0.01, std::nan(""), -0.02, 0.03, -0.8};
+  hs.ux_m.assign(6, 0.0);
+  // the window [-0.1, 0.2] leaves out the two largest values and skips the gap
+  const StrainExtremes e = strain_extremes(hs, -0.1, 0.2);
+  EXPECT_DOUBLE_EQ(e.max_extension, 0.03);
+  EXPECT_DOUBLE_EQ(e.x_max_extension_m, 0.2);
+  EXPECT_DOUBLE_EQ(e.max_shortening, -0.02);
+  EXPECT_DOUBLE_EQ(e.x_max_shortening_m, 0.1);
+  // a tie keeps the first sample
+  hs.strain = {0.0, 0.05, 0.05, 0.0, 0.0, 0.0};
+  EXPECT_DOUBLE_EQ(strain_extremes(hs, -1, 1).x_max_extension_m, -0.1);
+  // nothing finite in the window: missing, not a number
+  const StrainExtremes none = strain_extremes(hs, 1.0, 2.0);
+  EXPECT_TRUE(std::isnan(none.max_extension) && std::isnan(none.x_max_extension_m));
+  EXPECT_TRUE(std::isnan(none.max_shortening) && std::isnan(none.x_max_shortening_m));
 }
