@@ -384,43 +384,34 @@ Json numbers(const std::vector<double>& v, double scale = 1.0) {
 
 }  // namespace
 
-CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
-                              const CalibrateOptions& o) {
-  const double t0 = wall_seconds();
-  std::filesystem::create_directories(ctx.dir);
+namespace {
+
+// The bed's unit weight and height (the Eq. 2 basis) and the analytic calibration (Eqs. 5-10)
+// from its disks.
+void measure_bed_basis(const ExperimentConfig& c, const std::string& spath, CalibrateResult& r) {
+  SpecimenInfo info;
+  const World bed = load_specimen(spath, &info);
+  const BedMeasure bm = measure_bed(
+      bed, central_window(info.box_left_m, info.box_right_m, c.consolidation.central_fraction));
+  r.gamma_kN_m3 = bm.unit_weight_kN_m3;
+  r.height_m = bm.surface_m;
+  double rs = 0, area = 0;
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    rs += bed.radius()[i];
+    area += std::numbers::pi * bed.radius()[i] * bed.radius()[i];
+  }
+  const double n = static_cast<double>(bed.size());
+  const double a_per = bm.solid_fraction > 0 && n > 0 ? area / n / bm.solid_fraction : 0.0;
+  r.analytic = analytic_calibration(c, n > 0 ? rs / n : 0.0, bm.coordination, a_per,
+                                    r.gamma_kN_m3);
+}
+
+// The curve the pairs are compared with: Eq. 2 with calibration.B_kPa and m, or the measured
+// CSV (and Eq. 2 fitted to it).
+void measured_curve(const ExperimentConfig& c, CalibrateResult& r) {
   const CalibrationConfig& cal = c.calibration;
   const std::vector<double>& G = c.consolidation.g_levels;
-  if (G.empty()) throw InputError("consolidation.g_levels is empty");
   const double g0 = G.front();
-  const std::string spath =
-      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
-
-  CalibrateResult r;
-  r.column_width_m = cal.column_width_m;
-  {
-    SpecimenInfo info;
-    const World bed = load_specimen(spath, &info);
-    const BedMeasure bm = measure_bed(
-        bed, central_window(info.box_left_m, info.box_right_m, c.consolidation.central_fraction));
-    r.gamma_kN_m3 = bm.unit_weight_kN_m3;
-    r.height_m = bm.surface_m;
-    double rs = 0, area = 0;
-    for (std::size_t i = 0; i < bed.size(); ++i) {
-      rs += bed.radius()[i];
-      area += std::numbers::pi * bed.radius()[i] * bed.radius()[i];
-    }
-    const double n = static_cast<double>(bed.size());
-    const double a_per = bm.solid_fraction > 0 && n > 0 ? area / n / bm.solid_fraction : 0.0;
-    r.analytic = analytic_calibration(c, n > 0 ? rs / n : 0.0, bm.coordination, a_per,
-                                      r.gamma_kN_m3);
-  }
-  {
-    std::string text;
-    for (const std::string& l : r.analytic.lines) text += l + "\n";
-    write_file_atomic(ctx.dir + "/analytic.txt", text);
-  }
-
-  // the measured curve
   if (cal.measured_csv.empty()) {
     r.measured_source = "eq2";
     r.measured_g = G;
@@ -432,101 +423,89 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
     const MeasuredSettlements m = read_measured_settlements(cal.measured_csv);
     r.measured_g = m.g_level;
     for (double s : m.settlement_mm) r.measured_settlement_m.push_back(s * 1e-3);
-    r.fit = analysis::fit_eq2(r.measured_g, r.measured_settlement_m, r.gamma_kN_m3, r.height_m,
-                              g0);
+    r.fit = analysis::fit_eq2(r.measured_g, r.measured_settlement_m, r.gamma_kN_m3, r.height_m, g0);
   }
-  {
-    std::vector<double> s;
-    for (double v : r.measured_settlement_m) s.push_back(v * 1e3);
-    write_csv(ctx.dir + "/measured.csv", {"g_level", "settlement_mm"}, {r.measured_g, s});
-  }
+}
 
-  // the sweeps
-  r.pairs = calibration_pairs(cal);
-  for (std::size_t k = 0; k < r.pairs.size(); ++k) {
-    CalibrationPair& p = r.pairs[k];
-    StageContext pc = ctx;
-    pc.dir = ctx.dir + "/" + p.dir;
-    const std::string what = "pair " + std::to_string(k + 1) + "/" +
-                             std::to_string(r.pairs.size()) + ": Kn0 " + kn0_text(p.kn0_N_m) +
-                             ", m " + g_label(p.m);
-    const std::string pfp = pair_fingerprint(c, p);
-    if (const auto done = finished_result<PairRecord>(pc.dir, kPairStage, pfp)) {
-      fill_pair(*done, p);
-      p.reused = true;
-      ctx.event("calibrate", what + ": finished earlier, read back");
-    } else {
-      ctx.event("calibrate", what);
-      ConsolidateOptions co;
-      co.specimen_path = spath;
-      DepthStiffness law = depth_stiffness_from(c.contact);
-      law.kn0 = p.kn0_N_m;
-      law.exponent = p.m;
-      co.stiffness = law;
-      co.column_width_m = cal.column_width_m;
-      co.eq2_gamma_kN_m3 = r.gamma_kN_m3;
-      co.eq2_height_m = r.height_m;
-      co.save_specimens = false;
-      co.figures = false;
-      co.particles = false;
-      co.stage = "calibrate " + p.dir.substr(6);
-      const PairRecord q = pair_record(run_consolidate(c, pc, co));
-      write_pair_result(pc.dir + "/pair_result.csv", q);
-      write_stage_done(pc.dir, kPairStage, pfp, q);
-      fill_pair(q, p);
-      p.seconds = 0;
-      for (double sec : q.seconds) p.seconds += sec;
-    }
-    p.error = compare(p.g_levels, p.settlement_m, r.measured_g, r.measured_settlement_m, g0);
-    p.marker_error =
-        compare(p.g_levels, p.settlement_marker_m, r.measured_g, r.measured_settlement_m, g0);
+// One pair: read back when its manifest says it was made for this bed and consolidation, else
+// a consolidation of the bed (or its column) with the pair's Eq. 13 law.
+void run_pair(const ExperimentConfig& c, const StageContext& ctx, const std::string& spath,
+              const CalibrateResult& r, std::size_t k, CalibrationPair& p) {
+  StageContext pc = ctx;
+  pc.dir = ctx.dir + "/" + p.dir;
+  const std::string what = "pair " + std::to_string(k + 1) + "/" + std::to_string(r.pairs.size()) +
+                           ": Kn0 " + kn0_text(p.kn0_N_m) + ", m " + g_label(p.m);
+  const std::string pfp = pair_fingerprint(c, p);
+  if (const auto done = finished_result<PairRecord>(pc.dir, kPairStage, pfp)) {
+    fill_pair(*done, p);
+    p.reused = true;
+    ctx.event("calibrate", what + ": finished earlier, read back");
+    return;
   }
+  ctx.event("calibrate", what);
+  ConsolidateOptions co;
+  co.specimen_path = spath;
+  DepthStiffness law = depth_stiffness_from(c.contact);
+  law.kn0 = p.kn0_N_m;
+  law.exponent = p.m;
+  co.stiffness = law;
+  co.column_width_m = c.calibration.column_width_m;
+  co.eq2_gamma_kN_m3 = r.gamma_kN_m3;
+  co.eq2_height_m = r.height_m;
+  co.save_specimens = false;
+  co.figures = false;
+  co.particles = false;
+  co.stage = "calibrate " + p.dir.substr(6);
+  const PairRecord q = pair_record(run_consolidate(c, pc, co));
+  write_pair_result(pc.dir + "/pair_result.csv", q);
+  write_stage_done(pc.dir, kPairStage, pfp, q);
+  fill_pair(q, p);
+  p.seconds = 0;
+  for (double sec : q.seconds) p.seconds += sec;
+}
+
+// The best pair by the surface's RMS error and, when every pair has marker layers, by the top
+// marker layer's (the first of equals wins).
+void pick_best(CalibrateResult& r) {
   for (std::size_t k = 1; k < r.pairs.size(); ++k)
     if (r.pairs[k].error.rms_m < r.pairs[r.best].error.rms_m) r.best = k;
   r.best_by_marker = r.best;
   bool markers = true;
   for (const CalibrationPair& p : r.pairs) markers = markers && p.marker_error.points > 0;
-  if (markers) {
-    r.best_by_marker = 0;
-    for (std::size_t k = 1; k < r.pairs.size(); ++k)
-      if (r.pairs[k].marker_error.rms_m < r.pairs[r.best_by_marker].marker_error.rms_m)
-        r.best_by_marker = k;
-  }
+  if (!markers) return;
+  r.best_by_marker = 0;
+  for (std::size_t k = 1; k < r.pairs.size(); ++k)
+    if (r.pairs[k].marker_error.rms_m < r.pairs[r.best_by_marker].marker_error.rms_m)
+      r.best_by_marker = k;
+}
 
-  // sweep.csv
-  {
-    std::vector<std::string> cols = {"kn0_N_m",      "m",         "kn0_sweep",
-                                     "m_sweep",      "rms_error_mm", "relative_error",
-                                     "max_error_mm", "steps",     "seconds",
-                                     "rms_error_marker_mm"};
-    std::vector<std::vector<double>> data(cols.size());
-    for (double g : G) cols.push_back("settlement_" + g_label(g) + "g_mm");
-    data.resize(cols.size());
-    for (const CalibrationPair& p : r.pairs) {
-      data[0].push_back(p.kn0_N_m);
-      data[1].push_back(p.m);
-      data[2].push_back(p.kn0_sweep ? 1 : 0);
-      data[3].push_back(p.m_sweep ? 1 : 0);
-      data[4].push_back(p.error.rms_mm);
-      data[5].push_back(p.error.relative);
-      data[6].push_back(p.error.max_abs_m * 1e3);
-      data[7].push_back(static_cast<double>(p.steps));
-      data[8].push_back(p.seconds);
-      data[9].push_back(p.marker_error.rms_mm);
-      for (std::size_t q = 0; q < G.size(); ++q) data[10 + q].push_back(p.settlement_m[q] * 1e3);
-    }
-    write_csv(ctx.dir + "/sweep.csv", cols, data);
+void write_sweep_csv(const std::string& path, const CalibrateResult& r, const std::vector<double>& G) {
+  std::vector<std::string> cols = {"kn0_N_m",      "m",         "kn0_sweep",
+                                   "m_sweep",      "rms_error_mm", "relative_error",
+                                   "max_error_mm", "steps",     "seconds",
+                                   "rms_error_marker_mm"};
+  std::vector<std::vector<double>> data(cols.size());
+  for (double g : G) cols.push_back("settlement_" + g_label(g) + "g_mm");
+  data.resize(cols.size());
+  for (const CalibrationPair& p : r.pairs) {
+    data[0].push_back(p.kn0_N_m);
+    data[1].push_back(p.m);
+    data[2].push_back(p.kn0_sweep ? 1 : 0);
+    data[3].push_back(p.m_sweep ? 1 : 0);
+    data[4].push_back(p.error.rms_mm);
+    data[5].push_back(p.error.relative);
+    data[6].push_back(p.error.max_abs_m * 1e3);
+    data[7].push_back(static_cast<double>(p.steps));
+    data[8].push_back(p.seconds);
+    data[9].push_back(p.marker_error.rms_mm);
+    for (std::size_t q = 0; q < G.size(); ++q) data[10 + q].push_back(p.settlement_m[q] * 1e3);
   }
-  if (o.figures && c.output.figures) {
-    draw_sweep(ctx.dir + "/settlement_kn0", r, true,
-               "Kn0 sweep at m " + g_label(cal.m_for_kn0_sweep) + " (cf. paper Fig. 15)", c);
-    draw_sweep(ctx.dir + "/settlement_m", r, false,
-               "m sweep at Kn0 " + kn0_text(cal.kn0_for_m_sweep) + " (cf. paper Fig. 16)", c);
-    if (r.measured_source != "eq2") draw_measured_fit(ctx.dir + "/measured_fit", r, g0);
-  }
-  r.seconds = wall_seconds() - t0;
+  write_csv(path, cols, data);
+}
 
-  // summary.json
+Json calibrate_summary_json(const ExperimentConfig& c, const CalibrateResult& r, const std::string& spath) {
+  const CalibrationConfig& cal = c.calibration;
+  const std::vector<double>& G = c.consolidation.g_levels;
   const AnalyticCalibration& a = r.analytic;
   Json j = Json::object();
   j.set("stage", "calibrate");
@@ -607,8 +586,60 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
   j.set("paper_best", Json::object({{"kn0_N_m", 0.5e7}, {"m", 0.4}}));
   j.set("wall_time_s", r.seconds);
   j.set("threads", c.threads);
-  write_json(ctx.dir + "/summary.json", j);
+  return j;
+}
+
+}  // namespace
+
+CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
+                              const CalibrateOptions& o) {
+  const double t0 = wall_seconds();
+  std::filesystem::create_directories(ctx.dir);
+  const CalibrationConfig& cal = c.calibration;
+  const std::vector<double>& G = c.consolidation.g_levels;
+  if (G.empty()) throw InputError("consolidation.g_levels is empty");
+  const double g0 = G.front();
+  const std::string spath =
+      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
+
+  CalibrateResult r;
+  r.column_width_m = cal.column_width_m;
+  measure_bed_basis(c, spath, r);
+  {
+    std::string text;
+    for (const std::string& l : r.analytic.lines) text += l + "\n";
+    write_file_atomic(ctx.dir + "/analytic.txt", text);
+  }
+  measured_curve(c, r);
+  {
+    std::vector<double> s;
+    for (double v : r.measured_settlement_m) s.push_back(v * 1e3);
+    write_csv(ctx.dir + "/measured.csv", {"g_level", "settlement_mm"}, {r.measured_g, s});
+  }
+
+  // the sweeps
+  r.pairs = calibration_pairs(cal);
+  for (std::size_t k = 0; k < r.pairs.size(); ++k) {
+    CalibrationPair& p = r.pairs[k];
+    run_pair(c, ctx, spath, r, k, p);
+    p.error = compare(p.g_levels, p.settlement_m, r.measured_g, r.measured_settlement_m, g0);
+    p.marker_error =
+        compare(p.g_levels, p.settlement_marker_m, r.measured_g, r.measured_settlement_m, g0);
+  }
+  pick_best(r);
+
+  write_sweep_csv(ctx.dir + "/sweep.csv", r, G);
+  if (o.figures && c.output.figures) {
+    draw_sweep(ctx.dir + "/settlement_kn0", r, true,
+               "Kn0 sweep at m " + g_label(cal.m_for_kn0_sweep) + " (cf. paper Fig. 15)", c);
+    draw_sweep(ctx.dir + "/settlement_m", r, false,
+               "m sweep at Kn0 " + kn0_text(cal.kn0_for_m_sweep) + " (cf. paper Fig. 16)", c);
+    if (r.measured_source != "eq2") draw_measured_fit(ctx.dir + "/measured_fit", r, g0);
+  }
+  r.seconds = wall_seconds() - t0;
+  write_json(ctx.dir + "/summary.json", calibrate_summary_json(c, r, spath));
   write_stage_done(ctx.dir, kStage, stage_fingerprint(c, Stage::Consolidate), r);
+  const CalibrationPair& b = r.pairs[r.best];
   ctx.event("calibrate", "best: Kn0 " + kn0_text(b.kn0_N_m) + ", m " + g_label(b.m) + ", RMS " +
                              fmt("%.4f", b.error.rms_mm) + " mm");
   return r;
