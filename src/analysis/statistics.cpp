@@ -175,4 +175,18 @@ Trend extreme_trend(std::span<const double> g, const std::vector<std::vector<dou
   return t;
 }
 
+bool single_run_extreme(std::span<const double> v, bool at_lowest, int sign) {
+  if (v.size() < 2) return false;
+  const std::size_t e = at_lowest ? 0 : v.size() - 1;
+  const double inf = std::numeric_limits<double>::infinity();
+  // the extreme as its sign would have it, a missing one losing to everything
+  const double x = std::isfinite(v[e]) ? sign * v[e] : -inf;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (k == e) continue;
+    const double y = std::isfinite(v[k]) ? sign * v[k] : inf;  // a missing other cannot be beaten
+    if (!(x > y)) return false;
+  }
+  return true;
+}
+
 }  // namespace scarp::analysis

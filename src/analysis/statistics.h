@@ -61,4 +61,10 @@ struct Trend {
 Trend extreme_trend(std::span<const double> g_levels, const std::vector<std::vector<double>>& by_g,
                     bool at_lowest, int sign);
 
+// The same statement on one run per g-level (values ascending by g): whether the value at
+// the lowest (at_lowest) or highest g-level is the strict extreme, the largest (sign +1) or
+// the smallest (sign -1) of all.  A missing value (NaN) loses: a missing extreme is no
+// extreme, and a missing other value cannot be beaten.  False with fewer than two values.
+bool single_run_extreme(std::span<const double> values_by_g, bool at_lowest, int sign);
+
 }  // namespace scarp::analysis

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "analysis/markers.h"
+#include "analysis/statistics.h"
 #include "analysis/strain.h"
 #include "analysis/surface.h"
 #include "config/experiment_toml.h"
@@ -824,119 +825,98 @@ std::vector<std::pair<double, std::string>> find_runs(const ExperimentConfig& c)
 
 }  // namespace
 
-StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) {
-  StudyAnalysis s;
-  for (const auto& [g, d] : find_runs(c)) s.runs.push_back(analyze_fault_run(c, d, c.output.figures, &ctx));
-  const std::string out = layout::stage_dir(c.output.dir, layout::kAnalyze);
-  fs::create_directories(out);
-  std::vector<MeasuredProfile> meas;
-  if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv))
-    meas = read_measured_profiles(c.output.measured_profiles_csv);
+namespace {
 
-  if (s.runs.size() >= 2) {
-    const RunAnalysis& lo = s.runs.front();
-    const RunAnalysis& hi = s.runs.back();
-    bool widest = true, narrowest = true, steepest = true;
-    for (const RunAnalysis& r : s.runs) {
-      if (&r != &lo) {
-        widest = widest && finite_or(lo.zone.mean_band_width_m, -1) > finite_or(r.zone.mean_band_width_m, 1e9);
-        steepest = steepest && finite_or(lo.final_metrics.max_slope_deg, -1) >
-                                   finite_or(r.final_metrics.max_slope_deg, 1e9);
-      }
-      if (&r != &hi)
-        narrowest = narrowest && finite_or(hi.zone.mean_band_width_m, 1e9) < finite_or(r.zone.mean_band_width_m, -1);
+// Fig. 9 (the g-levels' profiles stacked), Fig. 19 (their distortion zones on one picture)
+// and the zone's width by elevation.
+void write_study_figures(const ExperimentConfig& c, const std::vector<MeasuredProfile>& meas,
+                         const std::string& out, StudyAnalysis& s) {
+  // Fig. 9: the g-levels stacked, highest on top as in the paper
+  const int n = static_cast<int>(s.runs.size());
+  plot::Figure fig(640, 0, n, 1);
+  fig.share_x();
+  fig.title("Surface deformation profiles at different g-levels (cf. Fig. 9)");
+  const auto [x0, x1] = closeup_mm(c);
+  for (int p = 0; p < n; ++p) {
+    const RunAnalysis& a = s.runs[static_cast<std::size_t>(n - 1 - p)];
+    plot::Axes& ax = fig.axes(p, 0);
+    ax.title(fmt::format("({}) {} g", static_cast<char>('a' + p), g_label(a.g_level)));
+    ax.ylabel("dy (mm)").xlim(x0, x1);
+    if (p == n - 1) ax.xlabel("x (mm)");
+    const std::size_t K = a.profiles.dy_m.size();
+    for (std::size_t k = 0; k < K; ++k) {
+      const double t = a.profiles.target_m[k];
+      bool snap = k + 1 == K;
+      for (double st : c.fault.snapshot_throws_m) snap = snap || std::fabs(st - t) < 1e-9;
+      if (!snap) continue;
+      const plot::Color col = plot::colormap(
+          plot::Colormap::Viridis, K > 1 ? 0.9 * static_cast<double>(k) / static_cast<double>(K - 1) : 0.0);
+      ax.line(mm(a.profiles.x_m), mm(smoothed(a, k)),
+              line_style(p == 0 ? "h = " + throw_text(t) : "", col));
+      std::vector<MeasuredProfile> mine;
+      for (const MeasuredProfile& mp : meas)
+        if (std::fabs(mp.g_level - a.g_level) < 1e-6) mine.push_back(mp);
+      draw_measured(ax, mine, t, false);
     }
-    s.widest_band_at_lowest_g = widest;
-    s.narrowest_band_at_highest_g = narrowest;
-    s.steepest_slope_at_lowest_g = steepest;
+    if (p == 0) ax.legend(plot::Loc::UpperRight);
   }
+  plot::save(fig, out + "/fig9_profiles_by_g");
+  s.figures.push_back("analyze/fig9_profiles_by_g");
 
-  if (c.output.figures && !s.runs.empty()) {
-    // Fig. 9: the g-levels stacked, highest on top as in the paper
-    const int n = static_cast<int>(s.runs.size());
-    plot::Figure fig(640, 0, n, 1);
-    fig.share_x();
-    fig.title("Surface deformation profiles at different g-levels (cf. Fig. 9)");
-    const auto [x0, x1] = closeup_mm(c);
-    for (int p = 0; p < n; ++p) {
-      const RunAnalysis& a = s.runs[static_cast<std::size_t>(n - 1 - p)];
-      plot::Axes& ax = fig.axes(p, 0);
-      ax.title(fmt::format("({}) {} g", static_cast<char>('a' + p), g_label(a.g_level)));
-      ax.ylabel("dy (mm)").xlim(x0, x1);
-      if (p == n - 1) ax.xlabel("x (mm)");
-      const std::size_t K = a.profiles.dy_m.size();
-      for (std::size_t k = 0; k < K; ++k) {
-        const double t = a.profiles.target_m[k];
-        bool snap = k + 1 == K;
-        for (double st : c.fault.snapshot_throws_m) snap = snap || std::fabs(st - t) < 1e-9;
-        if (!snap) continue;
-        const plot::Color col = plot::colormap(
-            plot::Colormap::Viridis, K > 1 ? 0.9 * static_cast<double>(k) / static_cast<double>(K - 1) : 0.0);
-        ax.line(mm(a.profiles.x_m), mm(smoothed(a, k)),
-                line_style(p == 0 ? "h = " + throw_text(t) : "", col));
-        std::vector<MeasuredProfile> mine;
-        for (const MeasuredProfile& mp : meas)
-          if (std::fabs(mp.g_level - a.g_level) < 1e-6) mine.push_back(mp);
-        draw_measured(ax, mine, t, false);
-      }
-      if (p == 0) ax.legend(plot::Loc::UpperRight);
+  // Fig. 19: the distortion zones of the g-levels on one picture
+  plot::Figure zf(640, 0);
+  plot::Axes& ax = zf.axes();
+  ax.title("Major distortion zone at each g-level (cf. Fig. 19)");
+  ax.xlabel("x (mm)").ylabel("y (mm)").equal_aspect();
+  ax.xlim(x0, x1).ylim(0, (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10);
+  for (std::size_t r = 0; r < s.runs.size(); ++r) {
+    const RunAnalysis& a = s.runs[r];
+    std::vector<double> ux, uy, lx, ly;
+    for (const analysis::ZoneLevel& z : a.zone.levels) {
+      ux.push_back(z.upper_x_m * 1e3), uy.push_back(z.upper_y_m * 1e3);
+      lx.push_back(z.lower_x_m * 1e3), ly.push_back(z.lower_y_m * 1e3);
     }
-    plot::save(fig, out + "/fig9_profiles_by_g");
-    s.figures.push_back("analyze/fig9_profiles_by_g");
-
-    // Fig. 19: the distortion zones of the g-levels on one picture
-    plot::Figure zf(640, 0);
-    plot::Axes& ax = zf.axes();
-    ax.title("Major distortion zone at each g-level (cf. Fig. 19)");
-    ax.xlabel("x (mm)").ylabel("y (mm)").equal_aspect();
-    ax.xlim(x0, x1).ylim(0, (c.specimen.height_m + c.fault.throw_m) * 1e3 + 10);
-    for (std::size_t r = 0; r < s.runs.size(); ++r) {
-      const RunAnalysis& a = s.runs[r];
-      std::vector<double> ux, uy, lx, ly;
-      for (const analysis::ZoneLevel& z : a.zone.levels) {
-        ux.push_back(z.upper_x_m * 1e3), uy.push_back(z.upper_y_m * 1e3);
-        lx.push_back(z.lower_x_m * 1e3), ly.push_back(z.lower_y_m * 1e3);
-      }
-      const plot::Color col = plot::cycle_color(r);
-      plot::Style up = line_style(g_label(a.g_level) + " g upper", col, 1.6);
-      up.marker = plot::Marker::Square;
-      up.marker_size = 3.5;
-      plot::Style lo = line_style(g_label(a.g_level) + " g lower", col, 1.6);
-      lo.dash = plot::Dash::Dashed;
-      lo.marker = plot::Marker::Circle;
-      lo.marker_size = 3.5;
-      if (!ux.empty()) ax.line(ux, uy, up);
-      if (!lx.empty()) ax.line(lx, ly, lo);
-    }
-    const double b = c.fault.dip_deg * std::numbers::pi / 180.0;
-    const double fx[2] = {0.0, c.specimen.height_m / std::tan(b) * 1e3},
-                 fy[2] = {0.0, c.specimen.height_m * 1e3};
-    plot::Style fs_ = line_style("fault plane projected", plot::Color::gray(0.5), 1.0);
-    fs_.dash = plot::Dash::Dotted;
-    ax.line(fx, fy, fs_);
-    ax.legend(plot::Loc::UpperRight);
-    plot::save(zf, out + "/fig19_zones_by_g");
-    s.figures.push_back("analyze/fig19_zones_by_g");
-
-    // band width against elevation
-    plot::Figure wf(560, 360);
-    plot::Axes& wa = wf.axes();
-    wa.title("Width of the distortion zone by elevation");
-    wa.xlabel("band width (mm)").ylabel("elevation of the layer (mm)");
-    for (std::size_t r = 0; r < s.runs.size(); ++r) {
-      std::vector<double> wv, ev;
-      for (const analysis::ZoneLevel& z : s.runs[r].zone.levels)
-        wv.push_back(z.width_m * 1e3), ev.push_back(z.elevation_m * 1e3);
-      plot::Style st = line_style(g_label(s.runs[r].g_level) + " g", plot::cycle_color(r));
-      st.marker = plot::Marker::Circle;
-      st.marker_size = 4;
-      wa.line(wv, ev, st);
-    }
-    wa.legend(plot::Loc::Best);
-    plot::save(wf, out + "/zone_width_by_elevation");
-    s.figures.push_back("analyze/zone_width_by_elevation");
+    const plot::Color col = plot::cycle_color(r);
+    plot::Style up = line_style(g_label(a.g_level) + " g upper", col, 1.6);
+    up.marker = plot::Marker::Square;
+    up.marker_size = 3.5;
+    plot::Style lo = line_style(g_label(a.g_level) + " g lower", col, 1.6);
+    lo.dash = plot::Dash::Dashed;
+    lo.marker = plot::Marker::Circle;
+    lo.marker_size = 3.5;
+    if (!ux.empty()) ax.line(ux, uy, up);
+    if (!lx.empty()) ax.line(lx, ly, lo);
   }
+  const double b = c.fault.dip_deg * std::numbers::pi / 180.0;
+  const double fx[2] = {0.0, c.specimen.height_m / std::tan(b) * 1e3},
+               fy[2] = {0.0, c.specimen.height_m * 1e3};
+  plot::Style fs_ = line_style("fault plane projected", plot::Color::gray(0.5), 1.0);
+  fs_.dash = plot::Dash::Dotted;
+  ax.line(fx, fy, fs_);
+  ax.legend(plot::Loc::UpperRight);
+  plot::save(zf, out + "/fig19_zones_by_g");
+  s.figures.push_back("analyze/fig19_zones_by_g");
 
+  // band width against elevation
+  plot::Figure wf(560, 360);
+  plot::Axes& wa = wf.axes();
+  wa.title("Width of the distortion zone by elevation");
+  wa.xlabel("band width (mm)").ylabel("elevation of the layer (mm)");
+  for (std::size_t r = 0; r < s.runs.size(); ++r) {
+    std::vector<double> wv, ev;
+    for (const analysis::ZoneLevel& z : s.runs[r].zone.levels)
+      wv.push_back(z.width_m * 1e3), ev.push_back(z.elevation_m * 1e3);
+    plot::Style st = line_style(g_label(s.runs[r].g_level) + " g", plot::cycle_color(r));
+    st.marker = plot::Marker::Circle;
+    st.marker_size = 4;
+    wa.line(wv, ev, st);
+  }
+  wa.legend(plot::Loc::Best);
+  plot::save(wf, out + "/zone_width_by_elevation");
+  s.figures.push_back("analyze/zone_width_by_elevation");
+}
+
+Json study_summary_json(const StudyAnalysis& s) {
   Json j = Json::object();
   j.set("stage", "analyze-study");
   Json runs = Json::array();
@@ -964,7 +944,32 @@ StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) 
   std::vector<std::string> figs;
   for (const std::string& f : s.figures) figs.push_back(f.substr(std::string("analyze/").size()));
   j.set("figures", Json::array(figs));
-  write_json(out + "/summary.json", j);
+  return j;
+}
+
+}  // namespace
+
+StudyAnalysis analyze_study(const ExperimentConfig& c, const StageContext& ctx) {
+  StudyAnalysis s;
+  for (const auto& [g, d] : find_runs(c)) s.runs.push_back(analyze_fault_run(c, d, c.output.figures, &ctx));
+  const std::string out = layout::stage_dir(c.output.dir, layout::kAnalyze);
+  fs::create_directories(out);
+  std::vector<MeasuredProfile> meas;
+  if (!c.output.measured_profiles_csv.empty() && fs::exists(c.output.measured_profiles_csv))
+    meas = read_measured_profiles(c.output.measured_profiles_csv);
+
+  // the paper's orderings on this study's single runs (a sweep judges them over seeds)
+  std::vector<double> band, slope;
+  for (const RunAnalysis& r : s.runs) {
+    band.push_back(r.zone.mean_band_width_m);
+    slope.push_back(r.final_metrics.max_slope_deg);
+  }
+  s.widest_band_at_lowest_g = analysis::single_run_extreme(band, true, +1);
+  s.narrowest_band_at_highest_g = analysis::single_run_extreme(band, false, -1);
+  s.steepest_slope_at_lowest_g = analysis::single_run_extreme(slope, true, +1);
+
+  if (c.output.figures && !s.runs.empty()) write_study_figures(c, meas, out, s);
+  write_json(out + "/summary.json", study_summary_json(s));
   return s;
 }
 

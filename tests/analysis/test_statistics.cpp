@@ -158,3 +158,21 @@ TEST(Statistics, AnExtremeTrendIsJudgedOnEveryOtherLevel) {
   EXPECT_THROW(extreme_trend(std::vector<double>{40, 1}, {by_g[0], by_g[1]}, true, +1),
                std::invalid_argument);
 }
+
+TEST(Statistics, SingleRunExtremeAtEitherEndAndMissingValuesLose) {
+  const double nan = std::nan("");
+  const std::vector<double> wide_at_1g = {0.05, 0.04, 0.03};  // ascending g
+  EXPECT_TRUE(single_run_extreme(wide_at_1g, true, +1));    // widest at the lowest g
+  EXPECT_TRUE(single_run_extreme(wide_at_1g, false, -1));   // narrowest at the highest g
+  EXPECT_FALSE(single_run_extreme(wide_at_1g, true, -1));
+  EXPECT_FALSE(single_run_extreme(wide_at_1g, false, +1));
+  // the extreme must be strict; the middle level counts too
+  EXPECT_FALSE(single_run_extreme(std::vector<double>{0.05, 0.05, 0.03}, true, +1));
+  EXPECT_FALSE(single_run_extreme(std::vector<double>{0.05, 0.06, 0.03}, true, +1));
+  // a missing extreme is no extreme; a missing other value cannot be beaten
+  EXPECT_FALSE(single_run_extreme(std::vector<double>{nan, 0.04, 0.03}, true, +1));
+  EXPECT_FALSE(single_run_extreme(std::vector<double>{0.05, nan, 0.03}, true, +1));
+  EXPECT_FALSE(single_run_extreme(std::vector<double>{0.05, nan, 0.03}, false, -1));
+  // one run is no ordering
+  EXPECT_FALSE(single_run_extreme(std::vector<double>{0.05}, true, +1));
+}
