@@ -7,7 +7,6 @@
 #include <numbers>
 #include <sstream>
 #include <fmt/format.h>
-#include <fmt/printf.h>
 
 #include "analysis/bulk.h"
 #include "analysis/calibration.h"
@@ -131,14 +130,6 @@ struct scarp::record::Fields<scarp::CalibrateResult> {
 
 namespace scarp {
 
-namespace {
-
-std::string fmt(const char* f, double v) {
-  return ::fmt::sprintf(f, v);
-}
-
-}  // namespace
-
 AnalyticCalibration analytic_calibration(const ExperimentConfig& c, double mean_radius_m,
                                          double coordination, double area_per_disk_m2,
                                          double gamma_kN_m3) {
@@ -166,27 +157,27 @@ AnalyticCalibration analytic_calibration(const ExperimentConfig& c, double mean_
 
   auto& L = a.lines;
   L.push_back("Analytic calibration (paper Eqs. 5-10, MODEL.md section 7)");
-  L.push_back("  Eq. 8    K0 = 0.95 - sin(phi') = 0.95 - sin(" + fmt("%g", a.phi_deg) +
-              " deg) = " + fmt("%.4f", a.K0_eq8) + "   (paper: 0.294)");
-  L.push_back("  Eq. 9-b  nu = K0 / (1 + K0) = " + fmt("%.4f", a.nu_eq9) + "   (paper: 0.227)");
-  L.push_back("  Eq. 7    Kn/Ks = (1 + 3 nu) / (1 - 2 nu) = " + fmt("%.3f", a.kn_over_ks_eq7) +
+  L.push_back("  Eq. 8    K0 = 0.95 - sin(phi') = 0.95 - sin(" + fmt::format("{:g}", a.phi_deg) +
+              " deg) = " + fmt::format("{:.4f}", a.K0_eq8) + "   (paper: 0.294)");
+  L.push_back("  Eq. 9-b  nu = K0 / (1 + K0) = " + fmt::format("{:.4f}", a.nu_eq9) + "   (paper: 0.227)");
+  L.push_back("  Eq. 7    Kn/Ks = (1 + 3 nu) / (1 - 2 nu) = " + fmt::format("{:.3f}", a.kn_over_ks_eq7) +
               "   (paper: 3.07, rounded to 3)");
-  L.push_back("  in use   contact.kn_over_ks = " + fmt("%g", a.kn_over_ks_used) +
-              "  ->  nu = " + fmt("%.4f", a.nu_used) + " (Eq. 7), K0 = nu / (1 - nu) = " +
-              fmt("%.4f", a.K0_used) + " (Eq. 9-a)");
+  L.push_back("  in use   contact.kn_over_ks = " + fmt::format("{:g}", a.kn_over_ks_used) +
+              "  ->  nu = " + fmt::format("{:.4f}", a.nu_used) + " (Eq. 7), K0 = nu / (1 - nu) = " +
+              fmt::format("{:.4f}", a.K0_used) + " (Eq. 9-a)");
   if (coordination > 0 && area_per_disk_m2 > 0) {
     L.push_back("  Eqs. 5, 6 (Yimsiri & Soga) for the bed: mean radius " +
-                fmt("%.3f", mean_radius_m * 1e3) + " mm, coordination " +
-                fmt("%.2f", coordination) + ", area per disk " +
-                fmt("%.2f", area_per_disk_m2 * 1e6) + " mm^2, contact Kn = Kn0/2 = " +
-                fmt("%.3g", a.contact_kn_N_m) + " N/m:");
-    L.push_back("           E = " + fmt("%.0f", a.E_kPa) + " kPa, G = " + fmt("%.0f", a.G_kPa) +
-                " kPa, M = " + fmt("%.0f", a.M_eq1_kPa) + " kPa (Eq. 1), " +
-                fmt("%.0f", a.M_eq10_kPa) + " kPa (Eq. 10)");
+                fmt::format("{:.3f}", mean_radius_m * 1e3) + " mm, coordination " +
+                fmt::format("{:.2f}", coordination) + ", area per disk " +
+                fmt::format("{:.2f}", area_per_disk_m2 * 1e6) + " mm^2, contact Kn = Kn0/2 = " +
+                fmt::format("{:.3g}", a.contact_kn_N_m) + " N/m:");
+    L.push_back("           E = " + fmt::format("{:.0f}", a.E_kPa) + " kPa, G = " + fmt::format("{:.0f}", a.G_kPa) +
+                " kPa, M = " + fmt::format("{:.0f}", a.M_eq1_kPa) + " kPa (Eq. 1), " +
+                fmt::format("{:.0f}", a.M_eq10_kPa) + " kPa (Eq. 10)");
     L.push_back("           measured (Eq. 2) at the reference stress " +
-                fmt("%.3f", a.sigma_ref_kPa) + " kPa (1 g, depth " +
-                fmt("%g", c.contact.reference_depth_m * 1e3) + " mm): M = " +
-                fmt("%.0f", a.M_eq2_ref_kPa) + " kPa");
+                fmt::format("{:.3f}", a.sigma_ref_kPa) + " kPa (1 g, depth " +
+                fmt::format("{:g}", c.contact.reference_depth_m * 1e3) + " mm): M = " +
+                fmt::format("{:.0f}", a.M_eq2_ref_kPa) + " kPa");
   }
   return a;
 }
@@ -289,7 +280,7 @@ plot::Style style(const std::string& label, plot::Marker mk, plot::Dash dash = p
   return s;
 }
 
-std::string kn0_text(double kn0) { return fmt("%.3g", kn0 / 1e7) + "e7 N/m"; }
+std::string kn0_text(double kn0) { return fmt::format("{:.3g}", kn0 / 1e7) + "e7 N/m"; }
 
 void draw_sweep(const std::string& stem, const CalibrateResult& r, bool kn0_sweep,
                 const std::string& title, const ExperimentConfig& c) {
@@ -367,7 +358,7 @@ void draw_measured_fit(const std::string& stem, const CalibrateResult& r, double
       my.push_back(analysis::eq2_modulus_kPa(fx.back(), r.fit.B_kPa, r.fit.m));
     }
     const std::string lab =
-        "Eq. 2 fit: B " + fmt("%.0f", r.fit.B_kPa) + " kPa, m " + fmt("%.3f", r.fit.m);
+        "Eq. 2 fit: B " + fmt::format("{:.0f}", r.fit.B_kPa) + " kPa, m " + fmt::format("{:.3f}", r.fit.m);
     a.line(fx, fy, style(lab, plot::Marker::None, plot::Dash::Dashed));
     b.line(mx, my, style(lab, plot::Marker::None, plot::Dash::Dashed));
   }
@@ -641,7 +632,7 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
   write_stage_done(ctx.dir, kStage, stage_fingerprint(c, Stage::Consolidate), r);
   const CalibrationPair& b = r.pairs[r.best];
   ctx.event("calibrate", "best: Kn0 " + kn0_text(b.kn0_N_m) + ", m " + g_label(b.m) + ", RMS " +
-                             fmt("%.4f", b.error.rms_mm) + " mm");
+                             fmt::format("{:.4f}", b.error.rms_mm) + " mm");
   return r;
 }
 

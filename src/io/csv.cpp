@@ -1,5 +1,7 @@
 #include "io/csv.h"
 
+#include "io/number.h"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -116,15 +118,14 @@ void write_csv(const std::string& path, const std::vector<std::string>& columns,
   for (std::size_t c = 0; c < columns.size(); ++c) o << (c ? "," : "") << columns[c];
   o << '\n';
   const std::size_t n = cols.empty() ? 0 : cols[0].size();
-  char buf[64];
+  std::string row;
   for (std::size_t r = 0; r < n; ++r) {
+    row.clear();
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      auto [p, ec] = std::to_chars(buf, buf + sizeof buf, cols[c][r]);
-      (void)ec;
-      if (c) o << ',';
-      o.write(buf, p - buf);
+      if (c) row += ',';
+      append_shortest(row, cols[c][r]);
     }
-    o << '\n';
+    o << row << '\n';
   }
   write_file_atomic(path, o.str());
 }

@@ -1,5 +1,7 @@
 #include "io/measured_data.h"
 
+#include "io/number.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -14,12 +16,7 @@ namespace scarp {
 
 namespace {
 
-std::string num(double v) {  // shortest round trip: "0.5", "-3"
-  char buf[32];
-  const auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  (void)ec;
-  return std::string(buf, p);
-}
+std::string num(double v) { return shortest(v); }
 
 [[noreturn]] void bad_value(const CsvTable& t, std::size_t row, const std::string& column,
                             const std::string& what) {

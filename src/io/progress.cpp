@@ -7,20 +7,15 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
-#include <fmt/printf.h>
 
 namespace scarp {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  return ::fmt::sprintf(f, v);
-}
-
 std::string rate_text(double r) {
-  if (r >= 1e6) return fmt("%.2fM steps/s", r / 1e6);
-  if (r >= 1e4) return fmt("%.1fk steps/s", r / 1e3);
-  return fmt("%.0f steps/s", r);
+  if (r >= 1e6) return fmt::format("{:.2f}M steps/s", r / 1e6);
+  if (r >= 1e4) return fmt::format("{:.1f}k steps/s", r / 1e3);
+  return fmt::format("{:.0f} steps/s", r);
 }
 
 }  // namespace
@@ -77,13 +72,13 @@ void Progress::ratio(long step, double r, double target) {
                     : (ratio0_ > target ? std::log(ratio0_ / r) / std::log(ratio0_ / target) : 0.0);
     f = std::fmin(1.0, std::fmax(0.0, f));
   }
-  update(step, f, "ratio " + fmt("%.4g", r) + " (target " + fmt("%.4g", target) + ")");
+  update(step, f, "ratio " + fmt::format("{:.4g}", r) + " (target " + fmt::format("{:.4g}", target) + ")");
 }
 
 void Progress::throw_m(long step, double t, double target, double height) {
   const double f = target > 0 ? std::fmin(1.0, std::fmax(0.0, t / target)) : -1;
-  std::string d = "throw " + fmt("%.2f", t * 1e3) + "/" + fmt("%.2f", target * 1e3) + " mm";
-  if (height > 0) d += " (r " + fmt("%.1f", 100 * t / height) + "%)";
+  std::string d = "throw " + fmt::format("{:.2f}", t * 1e3) + "/" + fmt::format("{:.2f}", target * 1e3) + " mm";
+  if (height > 0) d += " (r " + fmt::format("{:.1f}", 100 * t / height) + "%)";
   update(step, f, d);
 }
 
@@ -124,7 +119,7 @@ void Progress::draw(bool force) {
 std::string Progress::line() const {
   std::string l = stage_ + "  step " + std::to_string(step_);
   if (!detail_.empty()) l += "  " + detail_;
-  if (frac_ >= 0) l += "  " + fmt("%.0f", 100 * frac_) + "%";
+  if (frac_ >= 0) l += "  " + fmt::format("{:.0f}", 100 * frac_) + "%";
   if (rate_ > 0) l += "  " + rate_text(rate_);
   const double elapsed = opt_.clock() - t_begin_;
   if (frac_ >= 1.0) {

@@ -1,5 +1,7 @@
 #include "io/record.h"
 
+#include "io/number.h"
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,13 +11,6 @@ namespace scarp::record {
 namespace detail {
 
 namespace {
-template <class T>
-void put_number(std::string& s, T v) {
-  char buf[64];
-  const auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
-  (void)ec;  // 64 characters hold any double and any 64-bit integer
-  s.append(buf, p);
-}
 void skip_blanks(std::string_view t, std::size_t& pos) {
   while (pos < t.size() && (t[pos] == ' ' || t[pos] == '\t')) ++pos;
 }
@@ -32,10 +27,10 @@ bool get_number(std::string_view t, std::size_t& pos, T& v) {
 }
 }  // namespace
 
-void put_scalar(std::string& s, double v) { put_number(s, v); }
+void put_scalar(std::string& s, double v) { append_shortest(s, v); }
 void put_scalar(std::string& s, bool v) { s += v ? "true" : "false"; }
-void put_scalar(std::string& s, long long v) { put_number(s, v); }
-void put_scalar(std::string& s, unsigned long long v) { put_number(s, v); }
+void put_scalar(std::string& s, long long v) { append_shortest(s, v); }
+void put_scalar(std::string& s, unsigned long long v) { append_shortest(s, v); }
 void put_scalar(std::string& s, const std::string& v) {
   s += '"';
   for (char c : v) {

@@ -1,5 +1,7 @@
 #include "output/json.h"
 
+#include "io/number.h"
+
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -90,9 +92,7 @@ std::size_t Json::size() const {
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return shortest(v);
 }
 
 namespace {

@@ -1,4 +1,6 @@
 #include "output/vtk.h"
+
+#include "io/number.h"
 #include "output/markup.h"
 
 #include <algorithm>
@@ -61,26 +63,9 @@ std::size_t vertex_cell_count(const VtkPolyData& d) {
   return n;
 }
 
-void append_number(std::string& out, double v) {
-  char buf[32];
-  // VTK's ascii reader accepts nan/inf spelled as C's strtod does.
-  if (std::isnan(v)) {
-    out += "nan";
-    return;
-  }
-  if (std::isinf(v)) {
-    out += v > 0 ? "inf" : "-inf";
-    return;
-  }
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-
-void append_number(std::string& out, std::int64_t v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
+// VTK's ascii reader accepts nan/inf spelled as C's strtod does, as append_shortest writes them.
+void append_number(std::string& out, double v) { append_shortest(out, v); }
+void append_number(std::string& out, std::int64_t v) { append_shortest(out, static_cast<long long>(v)); }
 
 template <class T>  // an unsigned integer type
 void append_le(std::string& bytes, T v) {
