@@ -289,6 +289,194 @@ void run_sweep_member_task(const SweepPlan& p, std::size_t m, const SweepOptions
 // ---------------------------------------------------------------------------------------------
 // the local pool
 
+namespace {
+
+// The local scheduler's state: which beds and members wait, run, are done or failed, the
+// processes running, and the progress line.  Beds start first (they unblock members); a
+// member starts once its bed is done; at most `jobs` processes at once.
+class LocalSweep {
+ public:
+  enum State { waiting, running, done, failed };
+
+  LocalSweep(const SweepPlan& p, const SweepOptions& o, std::size_t jobs)
+      : p_(p), o_(o), jobs_(jobs), members_(p.sweep.members.size(), waiting),
+        beds_(p.beds.size(), waiting), bed_left_(p.beds.size()), progress_(progress_options(o)) {
+    std::size_t skipped = 0;
+    for (std::size_t m = 0; m < members_.size(); ++m)
+      if (sweep_member_done(p_, m)) {
+        members_[m] = done;
+        ++skipped;
+      } else {
+        ++work_total_;
+      }
+    for (std::size_t b = 0; b < beds_.size(); ++b) {
+      bool needed = false;
+      for (std::size_t m : p_.beds[b].members) needed = needed || members_[m] == waiting;
+      if (!needed || sweep_bed_done(p_, b))
+        beds_[b] = done;
+      else
+        ++work_total_;
+    }
+    progress_.begin("sweep", 0, 0);
+    if (skipped)
+      note("sweep: " + std::to_string(skipped) + " of " + std::to_string(members_.size()) +
+           " members finished before (skipped)");
+  }
+
+  // Starts what is ready, beds first; false when nothing runs any more.
+  bool start_ready() {
+    for (std::size_t b = 0; b < beds_.size() && running_.size() < jobs_; ++b)
+      if (beds_[b] == waiting) start_bed(b);
+    for (std::size_t m = 0; m < members_.size() && running_.size() < jobs_; ++m)
+      if (members_[m] == waiting && beds_[p_.bed_of[m]] == done) start_member(m);
+    show();
+    return !running_.empty();
+  }
+
+  // A finished process (false when it is not one of ours).
+  bool finished(pid_t pid, int status) {
+    const auto it = running_.find(pid);
+    if (it == running_.end()) return false;
+    const Job j = it->second;
+    running_.erase(it);
+    if (j.bed)
+      bed_finished(j.index, status);
+    else
+      member_finished(j.index, status);
+    return true;
+  }
+
+  void stop_all() const {
+    for (const auto& [pid, j] : running_) kill(pid, SIGTERM);
+    for (const auto& [pid, j] : running_) wait_for(pid);
+  }
+
+  std::size_t end() {
+    progress_.end(std::to_string(members_.size() - failed_) + "/" +
+                  std::to_string(members_.size()) + " members finished");
+    return failed_;
+  }
+
+ private:
+  struct Job {
+    bool bed;
+    std::size_t index;
+  };
+
+  static Progress::Options progress_options(const SweepOptions& o) {
+    Progress::Options po;
+    po.mode = o.quiet ? Progress::Mode::quiet : Progress::Mode::automatic;
+    return po;
+  }
+
+  // failures are reported even when quiet; the rest only with the progress display
+  void note(const std::string& s) {
+    if (progress_.mode() == Progress::Mode::quiet && s.find(" failed") != std::string::npos)
+      std::fputs((s + (s.back() == '\n' ? "" : "\n")).c_str(), stderr);
+    else
+      progress_.note(s);
+  }
+
+  void fail_member(std::size_t m, const std::string& why) {
+    members_[m] = failed;
+    ++failed_;
+    ++work_done_;
+    note(why);
+  }
+
+  void start_bed(std::size_t b) {
+    try {
+      bed_left_[b] = bed_commands(p_, b, o_);
+    } catch (const std::exception& e) {
+      beds_[b] = failed;
+      ++work_done_;
+      for (std::size_t m : p_.beds[b].members)
+        if (members_[m] == waiting) fail_member(m, "sweep: member " + p_.sweep.members[m].name + ": " + e.what());
+      return;
+    }
+    if (bed_left_[b].empty()) {
+      beds_[b] = done;
+      ++work_done_;
+      return;
+    }
+    beds_[b] = running;
+    next_bed_step(b);
+  }
+
+  void next_bed_step(std::size_t b) {
+    const auto cmd = bed_left_[b].front();
+    bed_left_[b].erase(bed_left_[b].begin());
+    running_[spawn_logged(cmd, bed_log(p_, b))] = {true, b};
+  }
+
+  void start_member(std::size_t m) {
+    try {
+      const auto cmd = member_command(p_, m, o_);
+      running_[spawn_logged(cmd, member_log(p_, m))] = {false, m};
+      members_[m] = running;
+    } catch (const std::exception& e) {
+      mark_member(p_, m, 1);
+      fail_member(m, "sweep: member " + p_.sweep.members[m].name + " could not start: " + e.what());
+    }
+  }
+
+  void bed_finished(std::size_t b, int status) {
+    if (status == 0 && !bed_left_[b].empty()) {
+      next_bed_step(b);
+      return;
+    }
+    ++work_done_;
+    if (status == 0) {
+      beds_[b] = done;
+      return;
+    }
+    beds_[b] = failed;
+    note(failure_report("bed " + p_.beds[b].dir, status, bed_log(p_, b)));
+    for (std::size_t m : p_.beds[b].members)
+      if (members_[m] == waiting) {
+        fs::create_directories(member_dir(p_, m));
+        write_file_atomic(member_dir(p_, m) + "/sweep.failed", "its bed failed: " + bed_log(p_, b) + "\n");
+        fail_member(m, "sweep: member " + p_.sweep.members[m].name +
+                           " failed: not run, its bed failed (" + bed_log(p_, b) + ")");
+      }
+  }
+
+  void member_finished(std::size_t m, int status) {
+    mark_member(p_, m, status);
+    ++work_done_;
+    if (status == 0) {
+      members_[m] = done;
+      return;
+    }
+    members_[m] = failed;
+    ++failed_;
+    note(failure_report("member " + p_.sweep.members[m].name, status, member_log(p_, m)));
+  }
+
+  void show() {
+    std::size_t mdone = 0, nrun = 0, bdone = 0;
+    for (State s : members_) mdone += s == done, nrun += s == running;
+    for (State s : beds_) bdone += s == done, nrun += s == running;
+    const std::string d = "members " + std::to_string(mdone) + "/" + std::to_string(members_.size()) +
+                          " done, " + std::to_string(nrun) + " running, " + std::to_string(failed_) +
+                          " failed; beds " + std::to_string(bdone) + "/" + std::to_string(beds_.size());
+    progress_.update(static_cast<long>(work_done_),
+                     work_total_ ? static_cast<double>(work_done_) / static_cast<double>(work_total_) : 1.0,
+                     d);
+  }
+
+  const SweepPlan& p_;
+  const SweepOptions& o_;
+  std::size_t jobs_;
+  std::vector<State> members_, beds_;
+  std::vector<std::vector<std::vector<std::string>>> bed_left_;  // a bed's remaining commands
+  std::map<pid_t, Job> running_;
+  std::size_t work_total_ = 0, work_done_ = 0, failed_ = 0;
+  Progress progress_;
+};
+
+}  // namespace
+
 std::size_t run_sweep_local(const SweepPlan& p, const SweepOptions& o) {
   const std::string sdir = sweep_dir(p);
   FolderLock lock(sdir);
@@ -297,170 +485,30 @@ std::size_t run_sweep_local(const SweepPlan& p, const SweepOptions& o) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs =
       o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : std::max<std::size_t>(1, cores / static_cast<unsigned>(tpr));
+  LocalSweep sweep(p, o, jobs);
 
-  const std::size_t M = p.sweep.members.size(), B = p.beds.size();
-  std::vector<int> member_state(M, 0);  // 0 waiting, 1 running, 2 done, 3 failed
-  std::vector<int> bed_state(B, 0);
-  std::vector<std::vector<std::vector<std::string>>> bed_left(B);
-  std::size_t work_total = 0, work_done = 0, failed = 0, skipped = 0;
-  for (std::size_t m = 0; m < M; ++m)
-    if (sweep_member_done(p, m)) {
-      member_state[m] = 2;
-      ++skipped;
-    } else {
-      ++work_total;
-    }
-  for (std::size_t b = 0; b < B; ++b) {
-    bool needed = false;
-    for (std::size_t m : p.beds[b].members) needed = needed || member_state[m] == 0;
-    if (!needed || sweep_bed_done(p, b)) {
-      bed_state[b] = 2;
-    } else {
-      ++work_total;
-    }
-  }
-
-  Progress::Options po;
-  po.mode = o.quiet ? Progress::Mode::quiet : Progress::Mode::automatic;
-  Progress progress(po);
-  progress.begin("sweep", 0, 0);
-  std::vector<std::string> notes;
-  // failures are reported even when quiet; the rest only with the progress display
-  const auto note = [&](const std::string& s) {
-    if (progress.mode() == Progress::Mode::quiet && s.find(" failed") != std::string::npos) {
-      std::fputs((s + (s.back() == '\n' ? "" : "\n")).c_str(), stderr);
-    } else {
-      progress.note(s);
-    }
-    notes.push_back(s);
-  };
-  if (skipped) note("sweep: " + std::to_string(skipped) + " of " + std::to_string(M) +
-                    " members finished before (skipped)");
-
-  struct Running {
-    bool bed;
-    std::size_t index;
-  };
-  std::map<pid_t, Running> running;
   struct sigaction sa {}, old_int{}, old_term{};
   sa.sa_handler = on_stop;
   sigemptyset(&sa.sa_mask);
   g_stop = 0;
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
-
-  const auto fail_member = [&](std::size_t m, const std::string& why) {
-    member_state[m] = 3;
-    ++failed;
-    ++work_done;
-    note(why);
-  };
-  const auto start_bed_step = [&](std::size_t b) {
-    const auto cmd = bed_left[b].front();
-    bed_left[b].erase(bed_left[b].begin());
-    running[spawn_logged(cmd, bed_log(p, b))] = {true, b};
-  };
-  const auto show = [&] {
-    std::size_t done = 0, nrun = 0, beds_done = 0;
-    for (int s : member_state) done += s == 2, nrun += s == 1;
-    for (int s : bed_state) beds_done += s == 2, nrun += s == 1;
-    const std::string d = "members " + std::to_string(done) + "/" + std::to_string(M) +
-                          " done, " + std::to_string(nrun) + " running, " +
-                          std::to_string(failed) + " failed; beds " + std::to_string(beds_done) +
-                          "/" + std::to_string(B);
-    progress.update(static_cast<long>(work_done),
-                    work_total ? static_cast<double>(work_done) / static_cast<double>(work_total) : 1.0,
-                    d);
-  };
-
-  for (;;) {
-    if (g_stop) break;
-    // start what is ready: beds first (they unblock members), then members of finished beds
-    for (std::size_t b = 0; b < B && running.size() < jobs; ++b) {
-      if (bed_state[b] != 0) continue;
-      try {
-        bed_left[b] = bed_commands(p, b, o);
-      } catch (const std::exception& e) {
-        bed_state[b] = 3;
-        ++work_done;
-        for (std::size_t m : p.beds[b].members)
-          if (member_state[m] == 0) fail_member(m, "sweep: member " + p.sweep.members[m].name + ": " + e.what());
-        continue;
-      }
-      if (bed_left[b].empty()) {
-        bed_state[b] = 2;
-        ++work_done;
-        continue;
-      }
-      bed_state[b] = 1;
-      start_bed_step(b);
-    }
-    for (std::size_t m = 0; m < M && running.size() < jobs; ++m) {
-      if (member_state[m] != 0 || bed_state[p.bed_of[m]] != 2) continue;
-      try {
-        const auto cmd = member_command(p, m, o);
-        running[spawn_logged(cmd, member_log(p, m))] = {false, m};
-        member_state[m] = 1;
-      } catch (const std::exception& e) {
-        mark_member(p, m, 1);
-        fail_member(m, "sweep: member " + p.sweep.members[m].name + " could not start: " + e.what());
-      }
-    }
-    show();
-    if (running.empty()) break;
+  while (!g_stop && sweep.start_ready()) {
     int st = 0;
     const pid_t pid = waitpid(-1, &st, WNOHANG);
     if (pid <= 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       continue;
     }
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const Running r = it->second;
-    running.erase(it);
-    const int status = exit_status(st);
-    if (r.bed) {
-      if (status != 0) {
-        bed_state[r.index] = 3;
-        ++work_done;
-        note(failure_report("bed " + p.beds[r.index].dir, status, bed_log(p, r.index)));
-        for (std::size_t m : p.beds[r.index].members)
-          if (member_state[m] == 0) {
-            fs::create_directories(member_dir(p, m));
-            write_file_atomic(member_dir(p, m) + "/sweep.failed",
-                              "its bed failed: " + bed_log(p, r.index) + "\n");
-            fail_member(m, "sweep: member " + p.sweep.members[m].name +
-                               " failed: not run, its bed failed (" + bed_log(p, r.index) + ")");
-          }
-      } else if (!bed_left[r.index].empty()) {
-        start_bed_step(r.index);
-      } else {
-        bed_state[r.index] = 2;
-        ++work_done;
-      }
-    } else {
-      mark_member(p, r.index, status);
-      ++work_done;
-      if (status == 0) {
-        member_state[r.index] = 2;
-      } else {
-        member_state[r.index] = 3;
-        ++failed;
-        note(failure_report("member " + p.sweep.members[r.index].name, status,
-                            member_log(p, r.index)));
-      }
-    }
+    sweep.finished(pid, exit_status(st));
   }
-  if (g_stop) {
-    for (const auto& [pid, r] : running) kill(pid, SIGTERM);
-    for (const auto& [pid, r] : running) wait_for(pid);
-  }
+  if (g_stop) sweep.stop_all();
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   if (g_stop)
     throw RunError("sweep interrupted; run the same command again to resume (finished members "
                    "are kept, interrupted ones resume from their checkpoints)");
-  progress.end(std::to_string(M - failed) + "/" + std::to_string(M) + " members finished");
+  const std::size_t failed = sweep.end();
   write_sweep_report(p, "local");
   return failed;
 }
