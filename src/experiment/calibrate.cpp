@@ -637,8 +637,8 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
 }
 
 std::optional<CalibrateResult> finished_calibrate(const std::string& dir,
-                                                  const std::string& fingerprint) {
-  return finished_result<CalibrateResult>(dir, kStage, fingerprint);
+                                                  const std::string& fingerprint, std::string* why) {
+  return finished_result<CalibrateResult>(dir, kStage, fingerprint, why);
 }
 
 }  // namespace scarp

@@ -93,7 +93,8 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
 // `fingerprint` (stage_fingerprint(c, Stage::Consolidate): the bed, its consolidation and the
 // calibration settings; any when empty), else nullopt.
 std::optional<CalibrateResult> finished_calibrate(const std::string& dir,
-                                                  const std::string& fingerprint);
+                                                  const std::string& fingerprint,
+                                                  std::string* why = nullptr);
 
 // The sweeps' pairs in order (Kn0 sweep, then m sweep), each pair once.
 std::vector<CalibrationPair> calibration_pairs(const CalibrationConfig& cal);

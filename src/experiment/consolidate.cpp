@@ -796,8 +796,8 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
 }
 
 std::optional<ConsolidateResult> finished_consolidate(const std::string& dir,
-                                                      const std::string& fingerprint) {
-  return finished_result<ConsolidateResult>(dir, kStage, fingerprint);
+                                                      const std::string& fingerprint, std::string* why) {
+  return finished_result<ConsolidateResult>(dir, kStage, fingerprint, why);
 }
 
 }  // namespace scarp

@@ -142,7 +142,8 @@ struct ConsolidateResult {
 // experiment's own consolidation: no stiffness, column or bed of the options') when made by
 // `fingerprint` (stage_fingerprint(c, Stage::Consolidate); any when empty), else nullopt.
 std::optional<ConsolidateResult> finished_consolidate(const std::string& dir,
-                                                      const std::string& fingerprint);
+                                                      const std::string& fingerprint,
+                                                      std::string* why = nullptr);
 
 ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext& ctx,
                                   const ConsolidateOptions& o = {});

@@ -25,15 +25,24 @@ std::optional<record::Done<R>> read_stage_done(const std::string& dir, std::stri
 
 // The result of the finished stage in `dir` when it was made by `fingerprint` (by any
 // configuration when empty); nullopt otherwise: no manifest, a damaged one, one of an older
-// scarp's record version or of another stage, or another configuration's.
+// scarp's record version or of another stage, or another configuration's.  `why`, when given,
+// gets the reason in one line (empty when there is simply no manifest).
 template <record::Described R>
 std::optional<R> finished_result(const std::string& dir, std::string_view stage,
-                                 std::string_view fingerprint) {
+                                 std::string_view fingerprint, std::string* why = nullptr) {
   try {
     std::optional<record::Done<R>> d = read_stage_done<R>(dir, stage);
-    if (!d || (!fingerprint.empty() && d->header.fingerprint != fingerprint)) return std::nullopt;
+    if (!d) {
+      if (why) why->clear();
+      return std::nullopt;
+    }
+    if (!fingerprint.empty() && d->header.fingerprint != fingerprint) {
+      if (why) *why = done_path(dir) + " was made by another configuration";
+      return std::nullopt;
+    }
     return std::move(d->result);
-  } catch (const InputError&) {
+  } catch (const InputError& e) {
+    if (why) *why = std::string(e.what()) + " (an older scarp's, or damaged)";
     return std::nullopt;
   }
 }

@@ -343,8 +343,8 @@ SpecimenInfo fault_specimen_info(const ExperimentConfig& c, const std::string& s
 
 }  // namespace
 
-bool fault_finished(const std::string& dir, const std::string& fp) {
-  return finished_result<FaultResult>(dir, kStage, fp).has_value();
+bool fault_finished(const std::string& dir, const std::string& fp, std::string* why) {
+  return finished_result<FaultResult>(dir, kStage, fp, why).has_value();
 }
 
 FaultResult read_fault_result(const std::string& dir) {
@@ -592,12 +592,14 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
   const double t0 = wall_seconds();
   fs::create_directories(ctx.dir);
   const FaultPlan pl = plan_fault(c, o.g_level);
-  if (fault_finished(ctx.dir, pl.fp) && o.specimen.empty()) {
+  std::string why;
+  if (fault_finished(ctx.dir, pl.fp, &why) && o.specimen.empty()) {
     ctx.event(pl.stage, "already finished; nothing to do (delete " + ctx.dir + " to rerun)");
     return read_fault_result(ctx.dir);
   }
-  if (forget_stage_done(ctx.dir))  // another experiment's run, or a forced rerun
-    ctx.event(pl.stage, "the finished run in " + ctx.dir + " is not this experiment's: rerunning");
+  if (forget_stage_done(ctx.dir))  // another experiment's run, an older scarp's, or a forced rerun
+    ctx.event(pl.stage, "the finished run in " + ctx.dir + " is not reused (" +
+                            (why.empty() ? std::string("another bed was given") : why) + "): rerunning");
   FaultResult r;
   r.g_level = pl.N;
   r.dir = ctx.dir;

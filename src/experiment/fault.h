@@ -132,6 +132,8 @@ FaultResult run_fault(const ExperimentConfig& c, const FaultOptions& o, const St
 FaultResult read_fault_result(const std::string& dir);
 // The folder holds a finished run (its done-manifest, readable by this scarp) made by the
 // experiment with this stage fingerprint (by any, when empty).
-bool fault_finished(const std::string& dir, const std::string& fingerprint = "");
+// `why` gets the reason a manifest there is not reused (experiment/done.h, finished_result).
+bool fault_finished(const std::string& dir, const std::string& fingerprint = "",
+                    std::string* why = nullptr);
 
 }  // namespace scarp

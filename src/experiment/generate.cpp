@@ -308,8 +308,9 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   return r;
 }
 
-std::optional<GenerateResult> finished_generate(const std::string& dir, const std::string& fingerprint) {
-  std::optional<GenerateResult> r = finished_result<GenerateResult>(dir, kStage, fingerprint);
+std::optional<GenerateResult> finished_generate(const std::string& dir, const std::string& fingerprint,
+                                                std::string* why) {
+  std::optional<GenerateResult> r = finished_result<GenerateResult>(dir, kStage, fingerprint, why);
   if (r) r->specimen_path = dir + "/" + layout::kSpecimen;
   return r;
 }

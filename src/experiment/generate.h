@@ -39,7 +39,9 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx);
 
 // The result of the finished generate stage in `dir` (its done-manifest) when made by
 // `fingerprint` (stage_fingerprint(c, Stage::Generate); any when empty), else nullopt.
-std::optional<GenerateResult> finished_generate(const std::string& dir, const std::string& fingerprint);
+// `why` gets the reason a manifest there is not reused (experiment/done.h, finished_result).
+std::optional<GenerateResult> finished_generate(const std::string& dir, const std::string& fingerprint,
+                                                std::string* why = nullptr);
 
 // Tags marker layers: disks whose centre lies within +-thickness/2 of k * spacing get tag k
 // (k = 1, 2, ...); the top marker is lowered to stay inside the bed (surface - thickness/2).

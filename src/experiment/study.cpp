@@ -39,23 +39,23 @@ StageContext sub_context(const StageContext& base, const std::string& sub) {
 struct StudyStage {
   std::string name;                  // folder under output.dir, and its name in messages
   std::string what;                  // what running it means, for the stage line
-  std::function<bool()> reuse;
+  std::function<bool(std::string& why)> reuse;  // why: a manifest there not reused
   std::function<void(const StageContext&)> run;
 };
 
 std::vector<StudyStage> study_stages(const ExperimentConfig& c, const std::string& root,
                                      StudyResult& r) {
   std::vector<StudyStage> st;
-  st.push_back({layout::kGenerate, "generate", [&c, root, &r] {
+  st.push_back({layout::kGenerate, "generate", [&c, root, &r](std::string& why) {
                   const std::string dir = layout::stage_dir(root, layout::kGenerate);
-                  auto g = finished_generate(dir, stage_fingerprint(c, Stage::Generate));
+                  auto g = finished_generate(dir, stage_fingerprint(c, Stage::Generate), &why);
                   if (g) r.generate = *g;
                   return r.generate_reused = g.has_value();
                 },
                 [&c, &r](const StageContext& ctx) { r.generate = run_generate(c, ctx); }});
-  st.push_back({layout::kConsolidate, "consolidate", [&c, root, &r] {
+  st.push_back({layout::kConsolidate, "consolidate", [&c, root, &r](std::string& why) {
                   const std::string dir = layout::stage_dir(root, layout::kConsolidate);
-                  auto k = finished_consolidate(dir, stage_fingerprint(c, Stage::Consolidate));
+                  auto k = finished_consolidate(dir, stage_fingerprint(c, Stage::Consolidate), &why);
                   if (k) r.consolidate = *k;
                   return r.consolidate_reused = k.has_value();
                 },
@@ -64,9 +64,9 @@ std::vector<StudyStage> study_stages(const ExperimentConfig& c, const std::strin
                   r.consolidate_ran = true;
                 }});
   if (c.calibration.enabled)
-    st.push_back({layout::kCalibrate, "calibrate", [&c, root, &r] {
+    st.push_back({layout::kCalibrate, "calibrate", [&c, root, &r](std::string& why) {
                     const std::string dir = layout::stage_dir(root, layout::kCalibrate);
-                    auto k = finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate));
+                    auto k = finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate), &why);
                     if (k) r.calibrate = *k;
                     return k.has_value();
                   },
@@ -79,9 +79,9 @@ std::vector<StudyStage> study_stages(const ExperimentConfig& c, const std::strin
   r.faults.resize(c.fault.g_levels.size());
   for (std::size_t k = 0; k < c.fault.g_levels.size(); ++k) {
     const double g = c.fault.g_levels[k];
-    st.push_back({fault_dir_name(g), fault_dir_name(g) + ": faulting at " + g_label(g) + " g", [&c, root, &r, k, g] {
+    st.push_back({fault_dir_name(g), fault_dir_name(g) + ": faulting at " + g_label(g) + " g", [&c, root, &r, k, g](std::string& why) {
                     const std::string dir = layout::fault_dir(root, g);
-                    if (!fault_finished(dir, stage_fingerprint(c, Stage::Fault))) return false;
+                    if (!fault_finished(dir, stage_fingerprint(c, Stage::Fault), &why)) return false;
                     r.faults[k] = read_fault_result(dir);
                     return true;
                   },
@@ -106,11 +106,12 @@ StudyResult run_study(const ExperimentConfig& c, const StageContext& base) {
   };
   for (std::size_t k = 0; k < stages.size(); ++k) {
     StudyStage& s = stages[k];
-    if (s.reuse()) {
+    std::string why;
+    if (s.reuse(why)) {
       announce(k + 1, s.name + " (finished before)");
       continue;
     }
-    announce(k + 1, s.what);
+    announce(k + 1, s.what + (why.empty() ? "" : " (not reused: " + why + ")"));
     s.run(sub_context(base, s.name));
   }
   announce(n, "analyze and report");

@@ -91,6 +91,24 @@ TEST(FaultStudy, RunsEveryStageThenReusesThem) {
   EXPECT_FALSE(fault_finished(t.str() + "/fault-4g", stage_fingerprint(c, Stage::Fault)));
   EXPECT_TRUE(fault_finished(t.str() + "/fault-4g", stage_fingerprint(other, Stage::Fault)));
   EXPECT_TRUE(fault_finished(t.str() + "/fault-4g", ""));  // by any experiment
+
+  // a manifest this scarp cannot read (an older record version) is not reused: the stage runs
+  // again, and the reason is given in one line
+  {
+    const std::string done = t.str() + "/fault-4g/stage.done";
+    std::string text = read_file(done);
+    text.replace(text.find("fault-result 2"), 14, "fault-result 1");
+    write_file_atomic(done, text);
+  }
+  std::string why;
+  EXPECT_FALSE(fault_finished(t.str() + "/fault-4g", "", &why));
+  EXPECT_NE(why.find("expected 'fault-result 2', found 'fault-result 1'"), std::string::npos) << why;
+  EXPECT_NE(why.find("an older scarp's"), std::string::npos) << why;
+  EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+  const StudyResult fourth = run_study(other, base);
+  EXPECT_TRUE(fourth.generate_reused);
+  EXPECT_FALSE(fourth.faults[0].skipped);
+  EXPECT_EQ(fourth.faults[0].state_hash, third.faults[0].state_hash);  // the same run again
 }
 
 // A normal fault through the same tiny study: the block sinks, the hanging wall's surface

@@ -109,3 +109,56 @@ TEST(Settle, RestCriterionResumesExactly) {
   EXPECT_EQ(c.state_hash(), a.state_hash());
   EXPECT_EQ(rc.change, ra.change);
 }
+
+namespace {
+struct ProgressV2 {
+  long step = 0;
+  double t = 0;
+};
+}  // namespace
+template <>
+struct scarp::record::Fields<ProgressV2> {
+  static constexpr const char* name = "test-progress";
+  static constexpr int version = 2;
+  template <class S, class F>
+  static void each(S& r, F&& f) {
+    f("step", r.step);
+    f("t", r.t);
+  }
+};
+
+// Every stage reads its checkpoint through resume_from: a payload of this scarp comes back with
+// its world; one of an older record version (or damaged) is refused in one line that names the
+// file and says how to start over.
+TEST(Checkpoint, PayloadRoundTripAndAnOlderOneRefusedByName) {
+  World w;
+  w.add_ball(0.0, 0.01, 1e-3, BallMaterial{});
+  w.step(3);
+  const std::string payload = checkpoint_payload(ProgressV2{7, 0.25}, w);
+  World back;
+  const ProgressV2 p = resume_from<ProgressV2>(payload, back, "dir/x.ckpt", "test");
+  EXPECT_EQ(p.step, 7);
+  EXPECT_EQ(p.t, 0.25);
+  EXPECT_EQ(back.state_hash(), w.state_hash());
+  std::string old = payload;
+  old.replace(old.find("test-progress 2"), 15, "test-progress 1");
+  try {
+    World w2;
+    (void)resume_from<ProgressV2>(old, w2, "dir/x.ckpt", "test");
+    FAIL() << "an older checkpoint was resumed";
+  } catch (const RunError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_EQ(m.rfind("dir/x.ckpt: not a checkpoint this scarp's test stage can resume", 0), 0u) << m;
+    EXPECT_NE(m.find("expected 'test-progress 2', found 'test-progress 1'"), std::string::npos) << m;
+    EXPECT_NE(m.find("delete it to run the stage from the start"), std::string::npos) << m;
+  }
+  // a damaged world after a good record is refused the same way
+  try {
+    World w3;
+    (void)resume_from<ProgressV2>(payload.substr(0, payload.size() / 2 + 40), w3, "dir/x.ckpt", "test");
+    FAIL() << "a damaged checkpoint was resumed";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a checkpoint"), std::string::npos) << e.what();
+  }
+}
