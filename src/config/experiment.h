@@ -49,6 +49,8 @@ struct ContactConfig {             // [contact]  (MODEL.md section 4, Table 2)
   double wall_ks_N_m = 6.0e12;
   double friction = 0.73;               // disk-disk (36 deg)
   double wall_friction = 0.0;
+  double rolling_friction = 0.0;        // disk-disk rolling resistance mu_r (0: none)
+  double wall_rolling_friction = 0.0;   // disk-wall rolling resistance
   double local_damping = 0.7;
   double dt_safety = 0.8;
 };

@@ -90,6 +90,8 @@ void for_each_field(C& c, V&& v) {
   v("contact", "wall_ks_N_m", k.wall_ks_N_m, positive("N/m"));
   v("contact", "friction", k.friction, nonneg(""));
   v("contact", "wall_friction", k.wall_friction, nonneg(""));
+  v("contact", "rolling_friction", k.rolling_friction, nonneg(""));
+  v("contact", "wall_rolling_friction", k.wall_rolling_friction, nonneg(""));
   v("contact", "local_damping", k.local_damping, Rule{.lo = 0, .hi = 1, .hi_open = true});
   v("contact", "dt_safety", k.dt_safety, Rule{.lo = 0, .hi = 1, .lo_open = true});
 
@@ -826,15 +828,27 @@ std::string fnv1a_hex(const std::string& text) {
 }
 }  // namespace
 
+namespace {
+// Keys added after fingerprints existed, left out of them at their default, so that what was
+// run before they existed (which is what the default means) is still found and reused.
+bool added_key_at_default(const ExperimentConfig& c, std::string_view table, std::string_view key) {
+  if (table != "contact") return false;
+  return (key == "rolling_friction" && c.contact.rolling_friction == 0.0) ||
+         (key == "wall_rolling_friction" && c.contact.wall_rolling_friction == 0.0);
+}
+}  // namespace
+
 std::string fingerprint(const ExperimentConfig& config) {
   return fnv1a_hex("scarp-fingerprint-v2\n" +
-                   dump_impl(config, [](std::string_view table, std::string_view) {
-                     return !table.empty() && table != "output";
+                   dump_impl(config, [&config](std::string_view table, std::string_view key) {
+                     return !table.empty() && table != "output" &&
+                            !added_key_at_default(config, table, key);
                    }));
 }
 
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
-  const auto keep = [stage](std::string_view table, std::string_view key) {
+  const auto keep = [stage, &config](std::string_view table, std::string_view key) {
+    if (added_key_at_default(config, table, key)) return false;
     if (table == "specimen" || table == "contact") return true;
     switch (stage) {
       case Stage::Generate: return false;

@@ -1,6 +1,6 @@
-// The PFC linear contact model, composed from small parts (normal, tangential, damping),
-// written as plain inline functions with no host-only code so a CUDA backend can share them
-// (SCARP_HD expands to __host__ __device__ under nvcc).  Each function is a law with an
+// The PFC linear contact model, composed from small parts (normal, tangential, rolling,
+// damping), written as plain inline functions with no host-only code so a CUDA backend can
+// share them (SCARP_HD expands to __host__ __device__ under nvcc).  Each function is a law with an
 // analytic answer and is tested on its own in tests/engine/test_contact_law.cpp.
 #pragma once
 
@@ -40,6 +40,24 @@ SCARP_HD inline double shear_force(double fs_old, double ks, double dus, double 
   if (fs > cap) fs = cap;
   if (fs < -cap) fs = -cap;
   return fs;
+}
+
+// Rolling part (PFC's rrlinear; type C of Ai et al. 2011, without its dashpot): an
+// elastic-plastic rolling moment.  The effective radius of a pair is the two radii in series
+// (1/Rbar = 1/R1 + 1/R2; ball-wall: the ball's radius), the rolling stiffness kr = ks Rbar^2
+// (ks the contact's shear stiffness), and the moment changes by -kr dtheta, dtheta the
+// increment of the second body's rotation relative to the first's, capped at mu_r Rbar Fn.
+// It is the moment on the second body (the first gets minus it): two bodies that turn
+// together load nothing, and a ball rolling on another without slip turns against it.
+SCARP_HD inline double effective_radius(double r1, double r2) { return series(r1, r2); }
+SCARP_HD inline double rolling_stiffness(double ks, double rbar) { return ks * (rbar * rbar); }
+SCARP_HD inline double rolling_moment(double m_old, double kr, double dtheta, double mu_r,
+                                      double rbar, double fn) {
+  double m = m_old - kr * dtheta;
+  const double cap = (mu_r * rbar) * fn;
+  if (m > cap) m = cap;
+  if (m < -cap) m = -cap;
+  return m;
 }
 
 // sign with sign(0) = 0, as PFC's local damping requires.

@@ -17,11 +17,17 @@ namespace {
 // fn = 0 and a zero shear cap, so its force and history come out exactly 0.  The AVX2 kernel
 // below repeats these operations in this order; keep the two in step.
 struct Contact {
-  double fx, fy, fs, ti, tj;  // force on j; moments on i and j
+  double fx, fy, fs, ti, tj;  // force on j; moments on i and j (added as -ti and -tj)
   double fn, nx, ny;
+  double mr;  // rolling moment on j (Roll only)
 };
 
-inline Contact contact(const Hot& a, const Hot& b, double mu, double fs_old, double h) {
+// Roll: with rolling resistance (mu_r > 0), which adds the rolling moment to both balls'
+// moments: -(arm_i fs + mr) on i, -arm_j fs + mr on j (written so that the j moment is the
+// AVX2 kernel's sum, sign of zero included).
+template <bool Roll>
+inline Contact contact(const Hot& a, const Hot& b, double mu, double fs_old, double h,
+                       double mu_r, double mr_old) {
   const double kn = law::series(a.kn, b.kn), ks = law::series(a.ks, b.ks);
   const double dx = b.x - a.x, dy = b.y - a.y, rs = a.r + b.r;
   const double d2 = std::max(dx * dx + dy * dy, 1e-300);
@@ -31,17 +37,24 @@ inline Contact contact(const Hot& a, const Hot& b, double mu, double fs_old, dou
   const double vt = (b.vx - a.vx) * -ny + (b.vy - a.vy) * nx - b.w * aj - a.w * ai;
   const double fn = law::normal_force(kn, ov);
   const double fs = law::shear_force(fs_old, ks, vt * h, mu, fn);
-  return {fn * nx - fs * ny, fn * ny + fs * nx, fs, ai * fs, aj * fs, fn, nx, ny};
+  if constexpr (Roll) {
+    const double rb = law::effective_radius(a.r, b.r);
+    const double mr = law::rolling_moment(mr_old, law::rolling_stiffness(ks, rb), (b.w - a.w) * h,
+                                          mu_r, rb, fn);
+    return {fn * nx - fs * ny, fn * ny + fs * nx, fs, ai * fs + mr, -(-(aj * fs) + mr), fn, nx, ny, mr};
+  } else {
+    return {fn * nx - fs * ny, fn * ny + fs * nx, fs, ai * fs, aj * fs, fn, nx, ny, 0.0};
+  }
 }
 
-}  // namespace
-
-void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
-                             std::size_t k1, double h) {
+template <bool Roll>
+void pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0, std::size_t k1,
+                  double h) {
   for (std::size_t k = k0; k < k1; ++k) {
     const int i = p.i[k], j = p.j[k];
-    const Contact c = contact(hot[i], hot[j], p.mu[k], p.fs[k], h);
+    const Contact c = contact<Roll>(hot[i], hot[j], p.mu[k], p.fs[k], h, p.mu_r, Roll ? p.mr[k] : 0.0);
     p.fs[k] = c.fs;
+    if constexpr (Roll) p.mr[k] = c.mr;
     if (p.fn) {
       p.fn[k] = c.fn;
       p.nx[k] = c.nx;
@@ -58,6 +71,16 @@ void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::s
   }
 }
 
+}  // namespace
+
+void accumulate_pairs_scalar(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
+                             std::size_t k1, double h) {
+  if (p.mu_r > 0.0)
+    pairs_scalar<true>(hot, acc, p, k0, k1, h);
+  else
+    pairs_scalar<false>(hot, acc, p, k0, k1, h);
+}
+
 namespace {
 
 // One pair of a lane kernel: which side the lane owns, and where it reads that side's inputs.
@@ -66,23 +89,28 @@ struct OwnedPair {
   bool own_i, own_j;
   const Hot* a;
   const Hot* b;
-  double fs_old;
+  double fs_old, mr_old;
 };
 
-inline OwnedPair owned_pair(const Owned& o, const PairList& p, std::size_t k, const double* fs_j_q) {
+template <bool Roll>
+inline OwnedPair owned_pair(const Owned& o, const PairList& p, std::size_t k, const double* fs_j_q,
+                            const double* mr_j_q) {
   const auto i = static_cast<std::size_t>(p.i[k]), j = static_cast<std::size_t>(p.j[k]);
   const bool own_i = i >= o.lo && i < o.hi, own_j = j >= o.lo && j < o.hi;
   return {k, i, j, own_i, own_j, own_i ? o.hot + i : o.halo + o.halo_slot[i],
-          own_j ? o.hot + j : o.halo + o.halo_slot[j], own_i ? p.fs[k] : *fs_j_q};
+          own_j ? o.hot + j : o.halo + o.halo_slot[j], own_i ? p.fs[k] : *fs_j_q,
+          Roll ? (own_i ? p.mr[k] : *mr_j_q) : 0.0};
 }
 
 // Writes a lane pair's result: history, record and force on the i side if the lane owns it
-// (else the j side's history copy), force on the j side if it owns that.
+// (else the j side's history copies), force on the j side if it owns that.
+template <bool Roll>
 inline void apply_owned(const Owned& o, const PairList& p, const OwnedPair& e, const Contact& c,
-                        double* fs_j_q) {
+                        double* fs_j_q, double* mr_j_q) {
   const std::size_t k = e.k, i = e.i, j = e.j;
   if (e.own_i) {
     p.fs[k] = c.fs;
+    if constexpr (Roll) p.mr[k] = c.mr;
     if (p.fn) {
       p.fn[k] = c.fn;
       p.nx[k] = c.nx;
@@ -94,6 +122,7 @@ inline void apply_owned(const Owned& o, const PairList& p, const OwnedPair& e, c
     ai.tq = ai.tq - c.ti;  // (x - y is x + -y bit for bit: the forms agree with the gather)
   } else {
     *fs_j_q = c.fs;
+    if constexpr (Roll) *mr_j_q = c.mr;
   }
   if (e.own_j) {
     Acc& aj = o.acc[j];
@@ -103,15 +132,27 @@ inline void apply_owned(const Owned& o, const PairList& p, const OwnedPair& e, c
   }
 }
 
+template <bool Roll>
+void owned_scalar(const Owned& o, const PairList& p, const unsigned* list, std::size_t k0,
+                  std::size_t count, double* fs_j, double* mr_j, double h) {
+  for (std::size_t q = 0; q < count; ++q) {
+    double* fs_j_q = fs_j ? fs_j + q : nullptr;  // (read only where i is foreign: lists only)
+    double* mr_j_q = Roll && mr_j ? mr_j + q : nullptr;
+    const OwnedPair e = owned_pair<Roll>(o, p, list ? list[q] : k0 + q, fs_j_q, mr_j_q);
+    apply_owned<Roll>(o, p, e, contact<Roll>(*e.a, *e.b, p.mu[e.k], e.fs_old, h, p.mu_r, e.mr_old),
+                      fs_j_q, mr_j_q);
+  }
+}
+
 }  // namespace
 
 void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* list,
-                             std::size_t k0, std::size_t count, double* fs_j, double h) {
-  for (std::size_t q = 0; q < count; ++q) {
-    double* fs_j_q = fs_j ? fs_j + q : nullptr;  // (read only where i is foreign: lists only)
-    const OwnedPair e = owned_pair(o, p, list ? list[q] : k0 + q, fs_j_q);
-    apply_owned(o, p, e, contact(*e.a, *e.b, p.mu[e.k], e.fs_old, h), fs_j_q);
-  }
+                             std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
+                             double h) {
+  if (p.mu_r > 0.0)
+    owned_scalar<true>(o, p, list, k0, count, fs_j, mr_j, h);
+  else
+    owned_scalar<false>(o, p, list, k0, count, fs_j, mr_j, h);
 }
 
 #if defined(__x86_64__)
@@ -150,10 +191,13 @@ __attribute__((target("avx2"))) inline Lanes load4(const Hot* h0, const Hot* h1,
 
 // Four contacts at once: contact() above, operation for operation.
 struct Contact4 {
-  __m256d fn, nx, ny, fs, fx, fy, ti, tj;  // tj is minus the moment arm times fs, as added to j
+  __m256d fn, nx, ny, fs, fx, fy, ti, tj;  // tj is the moment as added to j (minus contact()'s)
+  __m256d mr;                              // the rolling moment on j (Roll only)
 };
+template <bool Roll>
 __attribute__((target("avx2"))) inline Contact4 contact4(const Lanes& a, const Lanes& b,
-                                                         __m256d mu, __m256d fs_old, double h) {
+                                                         __m256d mu, __m256d fs_old, double h,
+                                                         double mu_r, __m256d mr_old) {
   const __m256d tiny = _mm256_set1_pd(1e-300), half = _mm256_set1_pd(0.5),
                 one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd(),
                 hv = _mm256_set1_pd(h), sign = _mm256_set1_pd(-0.0);
@@ -187,14 +231,25 @@ __attribute__((target("avx2"))) inline Contact4 contact4(const Lanes& a, const L
   const __m256d fy = _mm256_add_pd(_mm256_mul_pd(fn, ny), _mm256_mul_pd(fs, nx));
   const __m256d ti = _mm256_mul_pd(ai, fs);
   const __m256d tj = _mm256_xor_pd(_mm256_mul_pd(aj, fs), sign);
-  return {fn, nx, ny, fs, fx, fy, ti, tj};
+  if constexpr (Roll) {
+    // law::effective_radius (series), law::rolling_stiffness, law::rolling_moment
+    const __m256d rb = _mm256_and_pd(_mm256_cmp_pd(rs, zero, _CMP_GT_OQ),
+                                     _mm256_div_pd(_mm256_mul_pd(a.r, b.r), rs));
+    const __m256d kr = _mm256_mul_pd(ks, _mm256_mul_pd(rb, rb));
+    __m256d mr = _mm256_sub_pd(mr_old, _mm256_mul_pd(kr, _mm256_mul_pd(_mm256_sub_pd(b.w, a.w), hv)));
+    const __m256d mcap = _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(mu_r), rb), fn);
+    mr = _mm256_blendv_pd(mr, mcap, _mm256_cmp_pd(mr, mcap, _CMP_GT_OQ));
+    const __m256d nmcap = _mm256_xor_pd(mcap, sign);
+    mr = _mm256_blendv_pd(mr, nmcap, _mm256_cmp_pd(mr, nmcap, _CMP_LT_OQ));
+    return {fn, nx, ny, fs, fx, fy, _mm256_add_pd(ti, mr), _mm256_add_pd(tj, mr), mr};
+  } else {
+    return {fn, nx, ny, fs, fx, fy, ti, tj, zero};
+  }
 }
 
-}  // namespace
-
-__attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* acc,
-                                                           const PairList& p, std::size_t k0,
-                                                           std::size_t k1, double h) {
+template <bool Roll>
+__attribute__((target("avx2"))) void pairs_avx2(const Hot* hot, Acc* acc, const PairList& p,
+                                                std::size_t k0, std::size_t k1, double h) {
   const __m256d zero = _mm256_setzero_pd();
   std::size_t k = k0;
   for (; k + 4 <= k1; k += 4) {
@@ -202,8 +257,10 @@ __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* 
     const int* J = p.j + k;
     const Lanes a = load4(hot + I[0], hot + I[1], hot + I[2], hot + I[3]);
     const Lanes b = load4(hot + J[0], hot + J[1], hot + J[2], hot + J[3]);
-    const Contact4 c = contact4(a, b, _mm256_loadu_pd(p.mu + k), _mm256_loadu_pd(p.fs + k), h);
+    const Contact4 c = contact4<Roll>(a, b, _mm256_loadu_pd(p.mu + k), _mm256_loadu_pd(p.fs + k), h,
+                                      p.mu_r, Roll ? _mm256_loadu_pd(p.mr + k) : zero);
     _mm256_storeu_pd(p.fs + k, c.fs);
+    if constexpr (Roll) _mm256_storeu_pd(p.mr + k, c.mr);
     if (p.fn) {
       _mm256_storeu_pd(p.fn + k, c.fn);
       _mm256_storeu_pd(p.nx + k, c.nx);
@@ -223,36 +280,61 @@ __attribute__((target("avx2"))) void accumulate_pairs_avx2(const Hot* hot, Acc* 
       _mm256_store_pd(aj_p, _mm256_add_pd(_mm256_load_pd(aj_p), rj[q]));
     }
   }
-  accumulate_pairs_scalar(hot, acc, p, k, k1, h);
+  pairs_scalar<Roll>(hot, acc, p, k, k1, h);
 }
 
-// accumulate_owned_scalar, four pairs at a time: the forces in vector lanes, the ownership
-// choices (which record, which history, which accumulators) per pair, in pair order.
-__attribute__((target("avx2"))) void accumulate_owned_avx2(const Owned& o, const PairList& p,
-                                                           const unsigned* list, std::size_t k0,
-                                                           std::size_t count, double* fs_j,
-                                                           double h) {
+// owned_scalar, four pairs at a time: the forces in vector lanes, the ownership choices
+// (which record, which history, which accumulators) per pair, in pair order.
+template <bool Roll>
+__attribute__((target("avx2"))) void owned_avx2(const Owned& o, const PairList& p,
+                                                const unsigned* list, std::size_t k0,
+                                                std::size_t count, double* fs_j, double* mr_j,
+                                                double h) {
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
     OwnedPair e[4];
-    alignas(32) double mu[4], old[4];
+    alignas(32) double mu[4], old[4], mold[4];
     for (std::size_t l = 0; l < 4; ++l) {
-      e[l] = owned_pair(o, p, list ? list[q + l] : k0 + q + l, fs_j ? fs_j + q + l : nullptr);
+      e[l] = owned_pair<Roll>(o, p, list ? list[q + l] : k0 + q + l, fs_j ? fs_j + q + l : nullptr,
+                              Roll && mr_j ? mr_j + q + l : nullptr);
       mu[l] = p.mu[e[l].k];
       old[l] = e[l].fs_old;
+      mold[l] = e[l].mr_old;
     }
-    const Contact4 c = contact4(load4(e[0].a, e[1].a, e[2].a, e[3].a), load4(e[0].b, e[1].b, e[2].b, e[3].b),
-                                _mm256_load_pd(mu), _mm256_load_pd(old), h);
-    alignas(32) double fn[4], nx[4], ny[4], fs[4], fx[4], fy[4], ti[4], tj[4];
+    const Contact4 c = contact4<Roll>(load4(e[0].a, e[1].a, e[2].a, e[3].a),
+                                      load4(e[0].b, e[1].b, e[2].b, e[3].b), _mm256_load_pd(mu),
+                                      _mm256_load_pd(old), h, p.mu_r, _mm256_load_pd(mold));
+    alignas(32) double fn[4], nx[4], ny[4], fs[4], fx[4], fy[4], ti[4], tj[4], mr[4];
     _mm256_store_pd(fn, c.fn), _mm256_store_pd(nx, c.nx), _mm256_store_pd(ny, c.ny);
     _mm256_store_pd(fs, c.fs), _mm256_store_pd(fx, c.fx), _mm256_store_pd(fy, c.fy);
-    _mm256_store_pd(ti, c.ti), _mm256_store_pd(tj, c.tj);
-    for (std::size_t l = 0; l < 4; ++l)  // (contact4's tj is already negated: -tj is exact)
-      apply_owned(o, p, e[l], Contact{fx[l], fy[l], fs[l], ti[l], -tj[l], fn[l], nx[l], ny[l]},
-                  fs_j ? fs_j + q + l : nullptr);
+    _mm256_store_pd(ti, c.ti), _mm256_store_pd(tj, c.tj), _mm256_store_pd(mr, c.mr);
+    for (std::size_t l = 0; l < 4; ++l)  // (contact4's tj is contact()'s negated: -tj is exact)
+      apply_owned<Roll>(o, p, e[l],
+                        Contact{fx[l], fy[l], fs[l], ti[l], -tj[l], fn[l], nx[l], ny[l], mr[l]},
+                        fs_j ? fs_j + q + l : nullptr, Roll && mr_j ? mr_j + q + l : nullptr);
   }
   if (q < count)
-    accumulate_owned_scalar(o, p, list ? list + q : nullptr, k0 + q, count - q, fs_j ? fs_j + q : nullptr, h);
+    owned_scalar<Roll>(o, p, list ? list + q : nullptr, k0 + q, count - q,
+                       fs_j ? fs_j + q : nullptr, Roll && mr_j ? mr_j + q : nullptr, h);
+}
+
+}  // namespace
+
+void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
+                           std::size_t k1, double h) {
+  if (p.mu_r > 0.0)
+    pairs_avx2<true>(hot, acc, p, k0, k1, h);
+  else
+    pairs_avx2<false>(hot, acc, p, k0, k1, h);
+}
+
+void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* list,
+                           std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
+                           double h) {
+  if (p.mu_r > 0.0)
+    owned_avx2<true>(o, p, list, k0, count, fs_j, mr_j, h);
+  else
+    owned_avx2<false>(o, p, list, k0, count, fs_j, mr_j, h);
 }
 
 Kind best_kind() {
@@ -267,8 +349,9 @@ void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::siz
   accumulate_pairs_scalar(hot, acc, p, k0, k1, h);
 }
 void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* list,
-                           std::size_t k0, std::size_t count, double* fs_j, double h) {
-  accumulate_owned_scalar(o, p, list, k0, count, fs_j, h);
+                           std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
+                           double h) {
+  accumulate_owned_scalar(o, p, list, k0, count, fs_j, mr_j, h);
 }
 Kind best_kind() { return Kind::scalar; }
 #endif

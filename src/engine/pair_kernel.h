@@ -30,6 +30,11 @@ struct PairList {
   double* fn;            // out: normal force of this step, N (0 when not touching)
   double* nx;            // out: the unit normal (i to j) this step used
   double* ny;
+  // Rolling resistance (contact_law.h): the pairs' rolling friction, and their rolling moment
+  // history (the moment on j, N m; updated).  With mu_r = 0 the kernels skip the rolling part
+  // and never touch mr, so a world without rolling resistance computes what it always did.
+  double mu_r = 0.0;
+  double* mr = nullptr;
 };
 
 // Internal pairs [k0, k1): computes each contact and adds its force into acc (minus on i,
@@ -56,12 +61,15 @@ struct Owned {
 };
 
 // Pairs of p in order: list[q] for q < count, or k0 + q when list is null (then every i must
-// be owned).  fs_j[q] is the j side's history copy of the q-th pair, used where i is foreign.
-// p.fn may be null (nothing recorded).
+// be owned).  fs_j[q] is the j side's history copy of the q-th pair, used where i is foreign,
+// and mr_j[q] its rolling-moment copy (read only when p.mu_r > 0).  p.fn may be null (nothing
+// recorded).
 void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* list,
-                             std::size_t k0, std::size_t count, double* fs_j, double h);
+                             std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
+                             double h);
 void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* list,
-                           std::size_t k0, std::size_t count, double* fs_j, double h);
+                           std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
+                           double h);
 
 enum class Kind { scalar, avx2 };
 Kind best_kind();            // AVX2 if the CPU has it and SCARP_KERNEL != "scalar"

@@ -21,6 +21,7 @@ struct Wall {
   double ax = 0, ay = 0, bx = 0, by = 0;  // current endpoints, m
   double kn = 6.0e12, ks = 6.0e12;        // wall stiffness, N/m
   double mu = 0.0;                        // friction coefficient
+  double mu_r = 0.0;                      // rolling friction (contact_law.h: rolling_moment)
   int group = -1;
   int label = 0;  // the user's wall number (the paper's 1..5)
   int side = 0;

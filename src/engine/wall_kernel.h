@@ -103,26 +103,34 @@ struct WallForce {
   double fn = 0, fs = 0;  // normal (>= 0) and shear force, N
   double fx = 0, fy = 0;  // the force on the ball, N
   double tq = 0;          // its moment about the ball's centre, N m
+  double mr = 0;          // the rolling moment on the ball, N m (in tq; 0 when wl.mu_r = 0)
 };
 
 // Ball: centre (x, y), radius r, velocity (vx, vy), spin w, stiffnesses kn, ks, friction mu;
-// the wall moves at (wvx, wvy); fs_old its shear history; h the time step.
+// the wall moves at (wvx, wvy) without turning; fs_old and mr_old its shear and rolling
+// history; h the time step.  The ball-ball contact (pair_kernel.cpp) is composed from the
+// same parts; here the wall is the first body and the ball the second, and the pair's
+// effective radius is the ball's.
 SCARP_HD inline WallForce wall_force(const WallGeometry& g, const Wall& wl, double x, double y,
                                      double r, double vx, double vy, double w, double kn,
                                      double ks, double mu, double wvx, double wvy,
-                                     double fs_old, double h) {
+                                     double fs_old, double mr_old, double h) {
   const double dx = x - g.cx, dy = y - g.cy;
   const double d = std::sqrt(std::max(g.d2, 1e-300)), inv = 1.0 / d;
   const double nx = dx * inv, ny = dy * inv, ov = r - d;
   const double a = r - 0.5 * ov;  // lever arm: the contact point sits mid-overlap
   const double vt = (vx - wvx) * -ny + (vy - wvy) * nx - w * a;
   WallForce f;
+  const double kt = law::series(ks, wl.ks);
   f.fn = law::normal_force(law::series(kn, wl.kn), ov);
-  f.fs = law::shear_force(fs_old, law::series(ks, wl.ks), vt * h, law::pair_friction(mu, wl.mu),
-                          f.fn);
+  f.fs = law::shear_force(fs_old, kt, vt * h, law::pair_friction(mu, wl.mu), f.fn);
   f.fx = f.fn * nx - f.fs * ny;
   f.fy = f.fn * ny + f.fs * nx;
   f.tq = -a * f.fs;
+  if (wl.mu_r > 0.0) {  // (skipped otherwise: adding a zero moment could flip a zero's sign)
+    f.mr = law::rolling_moment(mr_old, law::rolling_stiffness(kt, r), w * h, wl.mu_r, r, f.fn);
+    f.tq = f.tq + f.mr;
+  }
   return f;
 }
 

@@ -106,6 +106,8 @@ void check_wall(const Wall& w) {
   if (w.side < -1 || w.side > 1) throw std::invalid_argument("wall side must be -1, 0 or 1");
   if (w.group < -1 || (sliding && w.end_a_group < -1))
     throw std::invalid_argument("wall group must be >= -1");
+  if (!(w.mu_r >= 0.0) || !std::isfinite(w.mu_r))
+    throw std::invalid_argument("wall rolling friction must be >= 0");
 }
 }  // namespace
 
@@ -122,6 +124,7 @@ std::size_t World::add_wall(const Wall& w) {
   add_group_of(w);
   lists_dirty_ = true;
   dt_dirty_ = true;
+  update_rolling();
   return walls_.size() - 1;
 }
 
@@ -187,12 +190,48 @@ void World::set_wall(std::size_t k, const Wall& w) {
   wall_disp_[k] = 0;
   add_group_of(w);
   for (std::size_t e = 0; e < wwall_.size(); ++e)
-    if (wwall_[e] == static_cast<int>(k)) wfs_[e] = wfn_[e] = wfx_[e] = wfy_[e] = 0.0;
+    if (wwall_[e] == static_cast<int>(k)) {
+      wfs_[e] = wfn_[e] = wfx_[e] = wfy_[e] = 0.0;
+      if (rolling_) wmr_[e] = 0.0;
+    }
   lists_dirty_ = true;
   dt_dirty_ = true;
+  update_rolling();
 }
 
 void World::set_wall_friction(std::size_t w, double mu) { walls_[w].mu = mu; }
+
+void World::set_rolling_friction(double mu_r) {
+  if (!(mu_r >= 0.0) || !std::isfinite(mu_r)) throw std::invalid_argument("rolling friction must be >= 0");
+  mu_r_ = mu_r;
+  update_rolling();
+}
+
+void World::set_wall_rolling_friction(std::size_t w, double mu_r) {
+  if (w >= walls_.size()) throw std::invalid_argument("set_wall_rolling_friction: no such wall");
+  if (!(mu_r >= 0.0) || !std::isfinite(mu_r)) throw std::invalid_argument("rolling friction must be >= 0");
+  walls_[w].mu_r = mu_r;
+  update_rolling();
+}
+
+// The rolling arrays exist only while some coefficient is positive, so a world without rolling
+// resistance carries, steps, hashes and saves nothing it did not before.  (Switched on, the
+// history starts at zero; switched off, it is dropped: with a zero cap it would be zero.)
+void World::update_rolling() {
+  bool on = mu_r_ > 0.0;
+  for (const Wall& wl : walls_) on = on || wl.mu_r > 0.0;
+  if (on == rolling_) return;
+  rolling_ = on;
+  if (on) {
+    pmr_.assign(pj_.size(), 0.0);
+    cmr_.assign(cj_.size(), 0.0);
+    wmr_.assign(wwall_.size(), 0.0);
+  } else {
+    pmr_.clear(), cmr_.clear(), wmr_.clear();
+  }
+  lanes_stale_ = true;
+  dt_dirty_ = true;
+}
 
 void World::remove_balls(const std::vector<char>& remove) {
   const std::size_t n = size();
@@ -251,47 +290,55 @@ void World::reorder(const std::vector<std::size_t>& order) {
   // (i, j) in these rows.  (Kept in the old rows' order: with the order unchanged, as after a
   // removal, the rows are exactly those the rebuild had before.)
   std::vector<std::size_t> nrow(m + 1, 0);
+  // (A pair whose two balls swap order keeps its shear force, which turns with the normal, and
+  // negates its rolling moment, which is the one on the second ball.)
   struct Kept {
     int i, j;
-    double fs;
+    double fs, mr;
   };
   std::vector<Kept> kept;
   if (prow_.size() == n + 1 && crow_.size() == n + 1) {
-    auto keep_pair = [&](std::size_t i, int j, double fs) {
+    auto keep_pair = [&](std::size_t i, int j, double fs, double mr) {
       const int a = map[i], b = map[static_cast<std::size_t>(j)];
-      if (a < 0 || b < 0 || fs == 0.0) return;
-      kept.push_back({std::min(a, b), std::max(a, b), fs});
+      if (a < 0 || b < 0 || (fs == 0.0 && mr == 0.0)) return;
+      kept.push_back({std::min(a, b), std::max(a, b), fs, a < b ? mr : -mr});
       ++nrow[static_cast<std::size_t>(std::min(a, b)) + 1];
     };
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k) keep_pair(i, pj_[k], pfs_[k]);
-      for (std::size_t k = crow_[i]; k < crow_[i + 1]; ++k) keep_pair(i, cj_[k], cfs_[k]);
+      for (std::size_t k = prow_[i]; k < prow_[i + 1]; ++k)
+        keep_pair(i, pj_[k], pfs_[k], rolling_ ? pmr_[k] : 0.0);
+      for (std::size_t k = crow_[i]; k < crow_[i + 1]; ++k)
+        keep_pair(i, cj_[k], cfs_[k], rolling_ ? cmr_[k] : 0.0);
     }
   }
   for (std::size_t i = 0; i < m; ++i) nrow[i + 1] += nrow[i];
   pj_.assign(kept.size(), 0);
   pfs_.assign(kept.size(), 0.0);
+  if (rolling_) pmr_.assign(kept.size(), 0.0);
   {
     std::vector<std::size_t> fill(nrow.begin(), nrow.end() - 1);
     for (const Kept& e : kept) {
       const std::size_t q = fill[static_cast<std::size_t>(e.i)]++;
       pj_[q] = e.j;
       pfs_[q] = e.fs;
+      if (rolling_) pmr_[q] = e.mr;
     }
   }
   prow_ = std::move(nrow);
   crow_.assign(m + 1, 0);
-  ci_.clear(), cj_.clear(), cfs_.clear();
+  ci_.clear(), cj_.clear(), cfs_.clear(), cmr_.clear();
   std::vector<std::size_t> nwrow(m + 1, 0);
   std::vector<int> nww;
-  std::vector<double> nwfs;
+  std::vector<double> nwfs, nwmr;
   if (wrow_.size() == n + 1) {
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = order[k];
       for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e) {
-        if (wfs_[e] == 0.0) continue;
+        const double mr = rolling_ ? wmr_[e] : 0.0;
+        if (wfs_[e] == 0.0 && mr == 0.0) continue;
         nww.push_back(wwall_[e]);
         nwfs.push_back(wfs_[e]);
+        if (rolling_) nwmr.push_back(mr);
         ++nwrow[k + 1];
       }
     }
@@ -300,6 +347,7 @@ void World::reorder(const std::vector<std::size_t>& order) {
   wrow_ = std::move(nwrow);
   wwall_ = std::move(nww);
   wfs_ = std::move(nwfs);
+  wmr_ = std::move(nwmr);
   rebuild_lists();  // keeps every pair array consistent with the new numbering
 }
 
@@ -319,6 +367,7 @@ void World::rebuild_lists() {
   // the old lists, kept for the history transfer (rows of balls appended since are empty)
   std::swap(S.pj, pj_), std::swap(S.cj, cj_), std::swap(S.ww, wwall_);
   std::swap(S.pfs, pfs_), std::swap(S.cfs, cfs_), std::swap(S.wfs, wfs_);
+  if (rolling_) std::swap(S.pmr, pmr_), std::swap(S.cmr, cmr_), std::swap(S.wmr, wmr_);
   std::swap(S.prow, prow_), std::swap(S.crow, crow_), std::swap(S.wrow, wrow_);
   for (std::vector<std::size_t>* row : {&S.prow, &S.crow, &S.wrow})
     row->resize(n + 1, row->empty() ? 0 : row->back());
@@ -390,12 +439,20 @@ void World::rebuild_lists() {
     const double dx = x_[i] - cx, dy = y_[i] - cy, cut = r_[i] + skin;
     return dx * dx + dy * dy < cut * cut;
   };
-  // the history of pair (i, j) in the old rows of i (short: a search is cheap)
-  auto old_history = [&](std::size_t i, int j) {
+  // the history of pair (i, j) in the old rows of i (short: a search is cheap): its shear
+  // force, and its rolling moment into *mr when rolling
+  auto old_history = [&](std::size_t i, int j, double* mr) {
     for (std::size_t e = S.prow[i]; e < S.prow[i + 1]; ++e)
-      if (S.pj[e] == j) return S.pfs[e];
+      if (S.pj[e] == j) {
+        if (mr) *mr = S.pmr[e];
+        return S.pfs[e];
+      }
     for (std::size_t e = S.crow[i]; e < S.crow[i + 1]; ++e)
-      if (S.cj[e] == j) return S.cfs[e];
+      if (S.cj[e] == j) {
+        if (mr) *mr = S.cmr[e];
+        return S.cfs[e];
+      }
+    if (mr) *mr = 0.0;
     return 0.0;
   };
 
@@ -446,6 +503,7 @@ void World::rebuild_lists() {
       pi_.resize(np), pj_.resize(np), pfs_.resize(np), pfn_.resize(np), pnx_.resize(np), pny_.resize(np);
       ci_.resize(nc), cj_.resize(nc), cfs_.resize(nc);
       wwall_.resize(nw), wfs_.resize(nw), wfn_.resize(nw), wfx_.resize(nw), wfy_.resize(nw);
+      if (rolling_) pmr_.resize(np), cmr_.resize(nc), wmr_.resize(nw);
     }
     // Pass 2: each thread writes its own rows, with the shear history of surviving pairs.
     std::size_t q = 0, qw = 0;
@@ -454,21 +512,23 @@ void World::rebuild_lists() {
         const int j = buf[q++];
         pi_[p] = static_cast<int>(i);
         pj_[p] = j;
-        pfs_[p] = old_history(i, j);
+        pfs_[p] = old_history(i, j, rolling_ ? &pmr_[p] : nullptr);
         pfn_[p] = pnx_[p] = pny_[p] = 0.0;
       }
       for (std::size_t p = crow_[i]; p < crow_[i + 1]; ++p) {
         const int j = buf[q++];
         ci_[p] = static_cast<int>(i);
         cj_[p] = j;
-        cfs_[p] = old_history(i, j);
+        cfs_[p] = old_history(i, j, rolling_ ? &cmr_[p] : nullptr);
       }
       for (std::size_t k = wrow_[i]; k < wrow_[i + 1]; ++k) {
         wwall_[k] = wbuf[qw++];
         wfs_[k] = wfn_[k] = wfx_[k] = wfy_[k] = 0.0;
+        if (rolling_) wmr_[k] = 0.0;
         for (std::size_t e = S.wrow[i]; e < S.wrow[i + 1]; ++e)
           if (S.ww[e] == wwall_[k]) {
             wfs_[k] = S.wfs[e];
+            if (rolling_) wmr_[k] = S.wmr[e];
             break;
           }
       }
@@ -588,6 +648,7 @@ void World::ensure_lanes(int lanes) {
         Lane& other = lanes_[lane_of(j)];
         other.in.push_back(static_cast<std::uint32_t>(k));
         other.in_fs.push_back(pfs_[k]);
+        if (rolling_) other.in_mr.push_back(pmr_[k]);
         exported[i] = exported[j] = 1;
       }
       ln.weight += weight(i);
@@ -598,9 +659,11 @@ void World::ensure_lanes(int lanes) {
     const std::size_t li = lane_of(i), lj = lane_of(j);
     lanes_[li].cross.push_back(static_cast<std::uint32_t>(k));
     lanes_[li].cross_fs.push_back(cfs_[k]);
+    if (rolling_) lanes_[li].cross_mr.push_back(cmr_[k]);
     if (lj != li) {
       lanes_[lj].cross.push_back(static_cast<std::uint32_t>(k));
       lanes_[lj].cross_fs.push_back(cfs_[k]);
+      if (rolling_) lanes_[lj].cross_mr.push_back(cmr_[k]);
       exported[i] = exported[j] = 1;
     }
   }
@@ -653,8 +716,8 @@ void World::refresh_pair_params() {
   params_dirty_ = false;
 }
 
-// Calls f(i, j, nx, ny, fn, fs) for every ball-ball pair that touched at the last step, with
-// the normal and forces that step used (internal pairs, then cross pairs).
+// Calls f(i, j, nx, ny, fn, fs, mr) for every ball-ball pair that touched at the last step,
+// with the normal, forces and rolling moment that step used (internal pairs, then cross pairs).
 template <class F>
 void World::for_each_touching_pair(F&& f) const {
   const std::size_t n = size();
@@ -664,11 +727,11 @@ void World::for_each_touching_pair(F&& f) const {
   for (std::size_t k = 0; k < pj_.size(); ++k)
     if (pfn_[k] > 0.0)
       f(static_cast<std::size_t>(pi_[k]), static_cast<std::size_t>(pj_[k]), pnx_[k], pny_[k], pfn_[k],
-        pfs_[k]);
+        pfs_[k], rolling_ ? pmr_[k] : 0.0);
   for (std::size_t k = 0; k < cj_.size(); ++k)
     if (cfn_[k] > 0.0)
       f(static_cast<std::size_t>(ci_[k]), static_cast<std::size_t>(cj_[k]), cnx_[k], cny_[k], cfn_[k],
-        cfs_[k]);
+        cfs_[k], rolling_ ? cmr_[k] : 0.0);
 }
 
 // Automatic step (PFC): per ball, sqrt(m / k_tran) and sqrt(I / k_rot) with the summed
@@ -681,7 +744,11 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   const Lane& ln = lanes_[lane];
   double* __restrict KT = kt_.data();
   double* __restrict KR = kr_.data();
+  double* __restrict KM = km_.data();  // rolling stiffness, N m/rad (rolling_ only)
   for (std::size_t i = ln.b0; i < ln.b1; ++i) KT[i] = KR[i] = 0.0;
+  if (rolling_)
+    for (std::size_t i = ln.b0; i < ln.b1; ++i) KM[i] = 0.0;
+  const bool roll_pairs = mu_r_ > 0.0;
   // (from the hot records: the same values as the flat arrays, one cache line per ball)
   const kernel::Hot* __restrict HOT = hot_.data();
   auto touching = [&](std::size_t i, std::size_t j) {
@@ -691,6 +758,11 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
     const double kn = law::series(a.kn, b.kn), ks = law::series(a.ks, b.ks);
     if (i >= ln.b0 && i < ln.b1) KT[i] += kn, KR[i] += ks;
     if (j >= ln.b0 && j < ln.b1) KT[j] += kn, KR[j] += ks;
+    if (roll_pairs) {
+      const double kr = law::rolling_stiffness(ks, law::effective_radius(a.r, b.r));
+      if (i >= ln.b0 && i < ln.b1) KM[i] += kr;
+      if (j >= ln.b0 && j < ln.b1) KM[j] += kr;
+    }
   };
   // the canonical order: internal pairs by index (lower lanes' rows first), then cross pairs
   for (const std::uint32_t k : ln.in) touching(pi_[k], pj_[k]);
@@ -708,14 +780,17 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
         const Wall& wl = walls[wwall_[wrow_[i] + q]];
         KT[i] += law::series(kn_[i], wl.kn);
         KR[i] += law::series(ks_[i], wl.ks);
+        if (wl.mu_r > 0.0) KM[i] += law::rolling_stiffness(law::series(ks_[i], wl.ks), r_[i]);
       }
     }
     if (KT[i] == 0.0) {
       KT[i] = kn_[i];
       KR[i] = ks_[i];
     }
+    // the rotational stiffness: the shear springs' at the lever arm r, plus the rolling springs'
+    const double k_rot = rolling_ ? KR[i] * r_[i] * r_[i] + KM[i] : KR[i] * r_[i] * r_[i];
     q_min = std::min(q_min, std::min(law::critical_step_squared(m_[i], KT[i]),
-                                     law::critical_step_squared(1.0 / inv_i_[i], KR[i] * r_[i] * r_[i])));
+                                     law::critical_step_squared(1.0 / inv_i_[i], k_rot)));
   }
   return std::sqrt(q_min);  // = min over balls of law::critical_step
 }
@@ -735,6 +810,7 @@ void World::refresh_dt() {
   const std::size_t T = lanes_.size();
   kt_.resize(size());
   kr_.resize(size());
+  if (rolling_) km_.resize(size());
   slots_.assign(T, Slot{});
 #pragma omp parallel num_threads(static_cast<int>(T))
   for (auto L = static_cast<std::size_t>(omp_get_thread_num()); L < T;
@@ -773,9 +849,10 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
   // Only the last step of a call records the internal pairs' normal forces and normals
   // (reporting reads them between calls): the other steps save that memory traffic.
   const kernel::PairList internal{pi_.data(),  pj_.data(),  pmu_.data(), pfs_.data(),
-                                  record ? pfn_.data() : nullptr, pnx_.data(), pny_.data()};
+                                  record ? pfn_.data() : nullptr, pnx_.data(), pny_.data(),
+                                  mu_r_, pmr_.data()};
   const kernel::PairList cross{ci_.data(),  cj_.data(),  cmu_.data(), cfs_.data(),
-                               cfn_.data(), cnx_.data(), cny_.data()};
+                               cfn_.data(), cnx_.data(), cny_.data(), mu_r_, cmr_.data()};
   const kernel::Owned own{HOT, halo_.data() + static_cast<std::size_t>(parity) * halo_n_,
                           halo_slot_.data(), ACC, ln.b0, ln.b1};
   // Each ball sums its pairs in the canonical order, whatever the lanes: internal pairs by
@@ -783,14 +860,14 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
   // (The accumulators were zeroed by the ball loop of the previous step.)
   const bool avx2 = kind_ == kernel::Kind::avx2;
   const auto owned = avx2 ? kernel::accumulate_owned_avx2 : kernel::accumulate_owned_scalar;
-  owned(own, internal, ln.in.data(), 0, ln.in.size(), ln.in_fs.data(), h);
+  owned(own, internal, ln.in.data(), 0, ln.in.size(), ln.in_fs.data(), ln.in_mr.data(), h);
   const std::size_t k0 = prow_[ln.b0], k1 = prow_[ln.simd_end], k2 = prow_[ln.b1];
   if (avx2)
     kernel::accumulate_pairs_avx2(HOT, ACC, internal, k0, k1, h);
   else
     kernel::accumulate_pairs_scalar(HOT, ACC, internal, k0, k1, h);
-  owned(own, internal, nullptr, k1, k2 - k1, nullptr, h);
-  owned(own, cross, ln.cross.data(), 0, ln.cross.size(), ln.cross_fs.data(), h);
+  owned(own, internal, nullptr, k1, k2 - k1, nullptr, nullptr, h);
+  owned(own, cross, ln.cross.data(), 0, ln.cross.size(), ln.cross_fs.data(), ln.cross_mr.data(), h);
   if (pairs_done_at) *pairs_done_at = omp_get_wtime();
 
   // --- ball loop: walls, gravity, damping, motion ---
@@ -821,6 +898,7 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
         const std::size_t e = WROW[i] + q;
         if (!ws.live[q]) {  // a point of the boundary another contact already counts
           wfs_[e] = wfn_[e] = wfx_[e] = wfy_[e] = 0.0;
+          if (rolling_) wmr_[e] = 0.0;
           continue;
         }
         const Wall& wl = walls[wwall_[e]];
@@ -831,8 +909,9 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
         }
         const kernel::WallForce f =
             kernel::wall_force(ws.g[q], wl, XW[i], YW[i], R[i], VX[i], VY[i], W[i], kn_[i],
-                               ks_[i], mu_[i], wvx, wvy, wfs_[e], h);
+                               ks_[i], mu_[i], wvx, wvy, wfs_[e], rolling_ ? wmr_[e] : 0.0, h);
         wfs_[e] = f.fs;
+        if (rolling_) wmr_[e] = f.mr;
         wfn_[e] = f.fn;
         wfx_[e] = f.fx;
         wfy_[e] = f.fy;
@@ -881,6 +960,7 @@ long World::advance(long nsteps, double h) {
   slots_.assign(3 * T, Slot{});  // max displacement (two step parities), time-step minimum
   kt_.resize(size());
   kr_.resize(size());
+  if (rolling_) km_.resize(size());
   // Every thread moves its own copy of the walls, identically: nothing shared is written
   // outside the lanes, so the rebuild decision needs no extra barrier.
   std::vector<std::vector<Wall>> walls(T, walls_);
@@ -1060,7 +1140,7 @@ Diagnostics World::diagnostics() const {
     sf2 += f * f;
     fmax = std::max(fmax, f);
   };
-  for_each_touching_pair([&](std::size_t, std::size_t, double, double, double fn, double fs) {
+  for_each_touching_pair([&](std::size_t, std::size_t, double, double, double fn, double fs, double) {
     add(fn, fs);
     ++cbb;
   });
@@ -1093,7 +1173,7 @@ Diagnostics World::diagnostics() const {
 std::vector<ContactRecord> World::contacts() const {
   std::vector<ContactRecord> out;
   for_each_touching_pair([&](std::size_t i, std::size_t j, double nx, double ny, double fn,
-                             double fs) {
+                             double fs, double mr) {
     ContactRecord c;
     c.i = static_cast<int>(i);
     c.j = static_cast<int>(j);
@@ -1108,6 +1188,7 @@ std::vector<ContactRecord> World::contacts() const {
     c.cy = y_[i] + ai * ny;
     c.fn = fn;
     c.fs = fs;
+    c.mr = mr;
     out.push_back(c);
   });
   const std::size_t n = size();
@@ -1132,6 +1213,7 @@ std::vector<ContactRecord> World::contacts() const {
       c.ly = c.cy - y_[i];
       c.fn = wfn_[e];
       c.fs = wfs_[e];
+      c.mr = rolling_ ? wmr_[e] : 0.0;
       out.push_back(c);
     }
   return out;
@@ -1139,9 +1221,12 @@ std::vector<ContactRecord> World::contacts() const {
 
 namespace {
 // The world state's signature and format: "SCRW" was format 1 (walls two-sided, copied as
-// raw structs); format 2 adds Wall::side, written field by field.
+// raw structs); format 2 adds Wall::side, written field by field.  Format 3 is format 2 and a
+// rolling-resistance section after it; a world without rolling resistance is still written as
+// format 2, byte for byte as before rolling resistance existed.
 constexpr std::uint32_t kStateMagicV1 = 0x53435257;
-constexpr std::uint32_t kStateMagic = 0x32575243;  // "CRW2"
+constexpr std::uint32_t kStateMagic = 0x32575243;         // "CRW2"
+constexpr std::uint32_t kStateMagicRolling = 0x33575243;  // "CRW3"
 struct Fnv {
   std::uint64_t h = 1469598103934665603ull;
   void bytes(const void* p, std::size_t n) {
@@ -1226,12 +1311,18 @@ std::uint64_t World::state_hash() const {
     if (w.side != 0) f.bytes(&side_tag, 1), f.bytes(&w.side, sizeof w.side);
     if (w.end_a_group != kEndFollowsWall) f.bytes(&end_tag, 1), f.bytes(&w.end_a_group, sizeof w.end_a_group);
   }
+  if (rolling_) {  // tagged, and only with rolling resistance: without it, the hash of before
+    const char rolling_tag = 'R';
+    f.bytes(&rolling_tag, 1), f.bytes(&mu_r_, sizeof mu_r_);
+    for (const Wall& w : walls_) f.bytes(&w.mu_r, sizeof w.mu_r);
+    f.vec(pmr_), f.vec(cmr_), f.vec(wmr_);
+  }
   f.bytes(&time_, sizeof time_);
   return f.h;
 }
 
 void World::save_state(std::ostream& o) const {
-  put(o, kStateMagic);
+  put(o, rolling_ ? kStateMagicRolling : kStateMagic);
   // field by field: a struct's padding bytes must not reach the file
   put(o, settings_.g_level), put(o, settings_.g0), put(o, settings_.dt_safety);
   put(o, settings_.fixed_dt), put(o, settings_.dt_refresh_steps), put(o, settings_.skin);
@@ -1253,6 +1344,11 @@ void World::save_state(std::ostream& o) const {
   put_vec(o, wfx_), put_vec(o, wfy_);
   put_walls(o, walls_);
   put_vec(o, groups_);
+  if (rolling_) {
+    put(o, mu_r_);
+    for (const Wall& w : walls_) put(o, w.mu_r);
+    put_vec(o, pmr_), put_vec(o, cmr_), put_vec(o, wmr_);
+  }
 }
 
 void World::load_state(std::istream& in) {
@@ -1262,7 +1358,8 @@ void World::load_state(std::istream& in) {
     throw std::runtime_error(
         "world state of an older scarp (format 1, before one-sided walls and shared wall "
         "corners): rerun the stage that wrote it");
-  if (magic != kStateMagic) throw std::runtime_error("not a scarp world state");
+  if (magic != kStateMagic && magic != kStateMagicRolling)
+    throw std::runtime_error("not a scarp world state");
   World w;
   get(in, w.settings_.g_level), get(in, w.settings_.g0), get(in, w.settings_.dt_safety);
   get(in, w.settings_.fixed_dt), get(in, w.settings_.dt_refresh_steps), get(in, w.settings_.skin);
@@ -1287,6 +1384,23 @@ void World::load_state(std::istream& in) {
   get_vec(in, w.wfx_, L), get_vec(in, w.wfy_, L);
   get_walls(in, w.walls_);
   get_vec(in, w.groups_, L);
+  if (magic == kStateMagicRolling) {
+    get(in, w.mu_r_);
+    for (Wall& wl : w.walls_) get(in, wl.mu_r);
+    bool on = w.mu_r_ > 0.0;
+    for (const Wall& wl : w.walls_) {
+      if (!(wl.mu_r >= 0.0) || !std::isfinite(wl.mu_r))
+        throw std::runtime_error("world state has a bad wall rolling friction");
+      on = on || wl.mu_r > 0.0;
+    }
+    if (!(w.mu_r_ >= 0.0) || !std::isfinite(w.mu_r_) || !on)
+      throw std::runtime_error("world state has a bad rolling friction");
+    get_vec(in, w.pmr_, L), get_vec(in, w.cmr_, L), get_vec(in, w.wmr_, L);
+    if (w.pmr_.size() != w.pj_.size() || w.cmr_.size() != w.cj_.size() ||
+        w.wmr_.size() != w.wwall_.size())
+      throw std::runtime_error("world state arrays are inconsistent");
+    w.rolling_ = true;
+  }
   const std::size_t n = w.x_.size();
   const auto same = [n](const auto& v) { return v.size() == n; };
   const auto csr = [n](const std::vector<std::size_t>& row, std::size_t len) {

@@ -57,6 +57,7 @@ struct ContactRecord {
   double cx = 0, cy = 0;   // contact point, m
   double nx = 0, ny = 0;   // unit normal
   double fn = 0, fs = 0;   // normal (>= 0) and shear force, N (shear along t = (-ny, nx))
+  double mr = 0;           // rolling moment on j (on the ball, for walls), N m
   double lx = 0, ly = 0;   // branch vector from centre i to centre j (or to the contact point), m
 };
 
@@ -114,6 +115,14 @@ class World {
   void set_ball_damping(std::size_t i, double alpha);
   void set_ball_density(std::size_t i, double rho);  // mass and inertia follow
   void set_wall_friction(std::size_t w, double mu);
+  // Rolling resistance (contact_law.h: rolling_moment): the rolling friction of every
+  // ball-ball contact, and of one wall's contacts.  Both 0 (the default): no rolling moment,
+  // and the world computes, hashes and saves exactly what it did before rolling resistance
+  // existed.  Setting a value keeps the rolling history; with every coefficient 0 it is dropped.
+  void set_rolling_friction(double mu_r);
+  void set_wall_rolling_friction(std::size_t w, double mu_r);
+  double rolling_friction() const { return mu_r_; }
+  bool rolling() const { return rolling_; }  // some contact has rolling resistance
 
   // ----- stepping -----
   void step(long n = 1);
@@ -206,6 +215,7 @@ class World {
   long advance(long nsteps, double h);
   template <class F>
   void for_each_touching_pair(F&& f) const;
+  void update_rolling();  // rolling_ from the coefficients; sizes or drops the rolling history
 
   Settings settings_;
   Profile* profile_ = nullptr;
@@ -218,6 +228,8 @@ class World {
   long dt_age_ = 0;
   bool lists_dirty_ = true;
   bool params_dirty_ = true;
+  double mu_r_ = 0;       // ball-ball rolling friction
+  bool rolling_ = false;  // mu_r_ > 0 or a wall's mu_r > 0: the rolling arrays below are sized
 
   // hot kinematics
   std::vector<double> x_, y_, th_, vx_, vy_, w_;
@@ -258,6 +270,8 @@ class World {
   std::vector<double> cfs_;              // shear history (the i side's copy; lanes hold the j side's)
   std::vector<double> cmu_;
   std::vector<double> cfn_, cnx_, cny_;
+  // rolling moment history (on j), beside pfs_ and cfs_; empty unless rolling_
+  std::vector<double> pmr_, cmr_;
 
   // Lanes: the unit of parallel work, one per thread.  A lane owns a contiguous run of balls
   // and computes, for them alone, every pair force and the motion (see step()); the split
@@ -270,6 +284,7 @@ class World {
     std::vector<double> in_fs;         // ... and this side's copy of their shear history
     std::vector<std::uint32_t> cross;  // cross pairs with a ball here, ascending
     std::vector<double> cross_fs;      // ... and this side's history copy (where i is foreign)
+    std::vector<double> in_mr, cross_mr;  // the same copies of the rolling history (rolling_)
     std::vector<std::uint32_t> exports;  // its balls that other lanes read
     double weight = 0;                 // estimated cost (pairs + kBallWeight per ball)
     double seconds = 0;                // measured work time since the lanes were built
@@ -293,7 +308,7 @@ class World {
   struct alignas(64) Slot { double v = 0; };  // one per lane and cache line (no false sharing)
   std::vector<Slot> slots_;
   static double dt_from_lanes(double safety, const Slot* minima, std::size_t lanes);
-  std::vector<double> kt_, kr_;          // refresh_dt's per-ball stiffness sums
+  std::vector<double> kt_, kr_, km_;     // refresh_dt's per-ball stiffness sums (km_: rolling)
 
   // rebuild_lists' working memory, kept from build to build so that a rebuild reuses its
   // pages instead of faulting fresh ones in (the peak memory is the same: a build needs the old
@@ -301,6 +316,7 @@ class World {
   struct ListScratch {
     std::vector<int> pj, cj, ww;                 // the old lists (history transfer)
     std::vector<double> pfs, cfs, wfs;
+    std::vector<double> pmr, cmr, wmr;
     std::vector<std::size_t> prow, crow, wrow;
     std::vector<std::uint32_t> cell;             // the cell grid (counting sort); a row of
     std::vector<std::size_t> cstart;             // three neighbouring cells is one run of items
@@ -315,6 +331,7 @@ class World {
   std::vector<std::size_t> wrow_;
   std::vector<int> wwall_;
   std::vector<double> wfs_, wfn_, wfx_, wfy_;
+  std::vector<double> wmr_;  // rolling history (on the ball); empty unless rolling_
 
   std::vector<Wall> walls_;
   std::vector<Group> groups_;

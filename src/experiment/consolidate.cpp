@@ -46,7 +46,7 @@ double force_across_line(const World& w, double x_m) {
 }
 
 ColumnCut cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
-                     double wall_ks_N_m, double wall_mu) {
+                     double wall_ks_N_m, double wall_mu, double wall_mu_r) {
   const double lo = x_mid_m - 0.5 * width_m, hi = x_mid_m + 0.5 * width_m;
   ColumnCut cut;
   cut.target_left_N = force_across_line(w, lo);
@@ -61,7 +61,7 @@ ColumnCut cut_column(World& w, double x_mid_m, double width_m, double top_m, dou
   auto wall = [&](double x, int group, int label) {
     Wall wl;
     wl.ax = x, wl.ay = 0.0, wl.bx = x, wl.by = top_m;
-    wl.kn = wall_kn_N_m, wl.ks = wall_ks_N_m, wl.mu = wall_mu;
+    wl.kn = wall_kn_N_m, wl.ks = wall_ks_N_m, wl.mu = wall_mu, wl.mu_r = wall_mu_r;
     wl.group = group;
     wl.label = label;
     const std::size_t k = w.add_wall(wl);
@@ -546,7 +546,8 @@ void cut_and_servo_column(const ExperimentConfig& c, const ConsolidateOptions& o
                           const ConsolidateResult& r, const ConsolidatePlan& pl, World& w,
                           LevelState& p, const StageContext& ctx) {
   const ColumnCut cut = cut_column(w, r.column_x_m, o.column_width_m, pl.top, c.contact.wall_kn_N_m,
-                                   c.contact.wall_ks_N_m, c.contact.wall_friction);
+                                   c.contact.wall_ks_N_m, c.contact.wall_friction,
+                                   c.contact.wall_rolling_friction);
   if (w.size() < 20)
     throw InputError("calibration.column_width_m = " + g_label(o.column_width_m) + " m leaves " +
                      std::to_string(w.size()) + " disks in the column; make it wider");

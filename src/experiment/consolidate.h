@@ -165,9 +165,10 @@ struct ColumnCut {
 
 // Deletes the disks that reach outside [x_mid - width/2, x_mid + width/2] and adds two
 // vertical walls there (labels 6 and 7, groups kColumnLeftGroup / kColumnRightGroup, from the
-// base to top_m), at rest.  The targets are measured before the cut.
+// base to top_m), at rest, with the given stiffness, friction and rolling friction.  The
+// targets are measured before the cut.
 ColumnCut cut_column(World& w, double x_mid_m, double width_m, double top_m, double wall_kn_N_m,
-                     double wall_ks_N_m, double wall_mu);
+                     double wall_ks_N_m, double wall_mu, double wall_mu_r = 0.0);
 
 struct ServoOptions {
   double tolerance = 0.02;    // |F - target| <= tolerance * target on both walls ...

@@ -22,6 +22,7 @@ ContainerGeometry container_from(const ExperimentConfig& c, double wall_height_m
   g.wall_kn = c.contact.wall_kn_N_m;
   g.wall_ks = c.contact.wall_ks_N_m;
   g.wall_mu = c.contact.wall_friction;
+  g.wall_mu_r = c.contact.wall_rolling_friction;
   return g;
 }
 
@@ -35,7 +36,7 @@ std::array<Wall, 5> container_walls(const ContainerGeometry& g, double s) {
   auto wall = [&](Wall& wl, double ax, double ay, double bx, double by, int group, int label) {
     wl = Wall{};
     wl.ax = ax, wl.ay = ay, wl.bx = bx, wl.by = by;
-    wl.kn = g.wall_kn, wl.ks = g.wall_ks, wl.mu = g.wall_mu;
+    wl.kn = g.wall_kn, wl.ks = g.wall_ks, wl.mu = g.wall_mu, wl.mu_r = g.wall_mu_r;
     wl.group = group;
     wl.label = label;
     wl.side = 1;  // the sand on the left of a -> b

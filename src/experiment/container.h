@@ -56,7 +56,7 @@ struct ContainerGeometry {
   double dip_deg = 60.0;
   std::string sense = "reverse";  // which face wall 5 is (see above)
   double fault_face_length_m = 0.3;  // wall 5, along the dip below the tip
-  double wall_kn = 6e12, wall_ks = 6e12, wall_mu = 0.0;
+  double wall_kn = 6e12, wall_ks = 6e12, wall_mu = 0.0, wall_mu_r = 0.0;
 };
 
 // The container of the bed stages (reverse sense); the fault stage sets `sense`.

@@ -194,7 +194,8 @@ World new_deposit(const ExperimentConfig& c, const DepthStiffness& law, double s
 }
 
 // Deletes the disks whose centre is above the bed height, numbers the rest in cell order
-// again (the fall mixed the deposit's order) and gives them the working friction and damping.
+// again (the fall mixed the deposit's order) and gives them the working friction, rolling
+// friction and damping.
 void trim_deposit(World& w, const ExperimentConfig& c, const DepthStiffness& law) {
   std::vector<std::size_t> keep;
   for (const std::size_t i : w.spatial_order())
@@ -204,6 +205,7 @@ void trim_deposit(World& w, const ExperimentConfig& c, const DepthStiffness& law
     w.set_ball_friction(i, c.contact.friction);
     w.set_ball_damping(i, c.contact.local_damping);
   }
+  w.set_rolling_friction(c.contact.rolling_friction);
   apply_depth_stiffness(w, law);
 }
 
