@@ -15,5 +15,6 @@ void register_fault(CLI::App& app);
 void register_analyze(CLI::App& app);
 void register_run(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_biaxial(CLI::App& app);
 
 }  // namespace scarp::cli

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   scarp::cli::register_analyze(app);
   scarp::cli::register_run(app);
   scarp::cli::register_sweep(app);
+  scarp::cli::register_biaxial(app);
   // An unknown command word: name it (CLI11 would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

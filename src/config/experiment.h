@@ -96,6 +96,16 @@ struct FaultConfig {               // [fault]  (MODEL.md sections 2, 3, 8)
   double max_inertial_number = 1e-3;  // the automatic speed keeps I below this
 };
 
+struct BiaxialConfig {             // [biaxial]  (scarp biaxial: the material's strength)
+  double width_disks = 40.0;       // specimen width in mean disk diameters
+  double aspect_ratio = 2.0;       // height / width
+  std::vector<double> confining_kPa = {2, 25, 50, 100};  // sigma3 of each test
+  double axial_strain_end = 0.15;  // compress to this axial strain
+  double max_inertial_number = 2e-4;  // the strain rate keeps I = 2 eps_dot d sqrt(rho / sigma3) at this
+  double servo_tolerance = 0.01;   // the servoed walls hold sigma3 within this fraction
+  double record_every = 0.001;     // a curve point every this much axial strain
+};
+
 struct OutputConfig {              // [output]
   std::string dir = "results";
   bool vtk = true;
@@ -113,6 +123,7 @@ struct ExperimentConfig {
   ConsolidationConfig consolidation;
   CalibrationConfig calibration;
   FaultConfig fault;
+  BiaxialConfig biaxial;
   OutputConfig output;
 };
 

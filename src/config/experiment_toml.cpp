@@ -129,6 +129,15 @@ void for_each_field(C& c, V&& v) {
   v("fault", "scan_x_max_m", f.scan_x_max_m, Rule{.unit = "m"});
   v("fault", "max_inertial_number", f.max_inertial_number, Rule{.lo = 0, .hi = 1, .lo_open = true});
 
+  auto& bx = c.biaxial;
+  v("biaxial", "width_disks", bx.width_disks, at_least(5));
+  v("biaxial", "aspect_ratio", bx.aspect_ratio, Rule{.lo = 0.5, .hi = 5});
+  v("biaxial", "confining_kPa", bx.confining_kPa, Rule{.lo = 0, .lo_open = true, .nonempty = true, .increasing = true, .unit = "kPa"});
+  v("biaxial", "axial_strain_end", bx.axial_strain_end, Rule{.lo = 0, .hi = 0.5, .lo_open = true});
+  v("biaxial", "max_inertial_number", bx.max_inertial_number, Rule{.lo = 0, .hi = 1, .lo_open = true});
+  v("biaxial", "servo_tolerance", bx.servo_tolerance, Rule{.lo = 0, .hi = 0.5, .lo_open = true});
+  v("biaxial", "record_every", bx.record_every, Rule{.lo = 0, .hi = 0.1, .lo_open = true});
+
   auto& o = c.output;
   v("output", "dir", o.dir, Rule{.nonempty = true});
   v("output", "vtk", o.vtk, Rule{});
@@ -138,7 +147,7 @@ void for_each_field(C& c, V&& v) {
 }
 
 constexpr const char* kTables[] = {"specimen", "contact", "consolidation", "calibration", "fault",
-                                   "output"};
+                                   "biaxial", "output"};
 
 // ----- small text helpers -----
 std::string num(double v) {
@@ -841,7 +850,8 @@ bool added_key_at_default(const ExperimentConfig& c, std::string_view table, std
 std::string fingerprint(const ExperimentConfig& config) {
   return fnv1a_hex("scarp-fingerprint-v2\n" +
                    dump_impl(config, [&config](std::string_view table, std::string_view key) {
-                     return !table.empty() && table != "output" &&
+                     // (the biaxial test is a command of its own: the study does not use it)
+                     return !table.empty() && table != "output" && table != "biaxial" &&
                             !added_key_at_default(config, table, key);
                    }));
 }
@@ -852,6 +862,7 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
     if (table == "specimen" || table == "contact") return true;
     switch (stage) {
       case Stage::Generate: return false;
+      case Stage::Biaxial: return table == "biaxial";
       case Stage::Consolidate:
         return table == "consolidation" || (table == "calibration" && key != "enabled");
       case Stage::Fault:  // the bed's path to N g, not what consolidation measured on the way
@@ -863,6 +874,7 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
   };
   const char* name = stage == Stage::Generate      ? "generate"
                      : stage == Stage::Consolidate ? "consolidate"
+                     : stage == Stage::Biaxial     ? "biaxial"
                                                    : "fault";
   // v3: generation numbers the balls in cell order (the same physics with other rounding), so
   // a stage made by an earlier scarp is rerun, not reused beside newer ones

@@ -48,7 +48,7 @@ std::string fingerprint(const ExperimentConfig& config);
 // comparison uses calibration.B_kPa and m); Fault (each g-level's run): [specimen],
 // [contact], [fault] and the [consolidation] keys that shape the bed (not measure_radius_m,
 // profile_points, profile_columns, which only say what consolidation measures).
-enum class Stage { Generate, Consolidate, Fault };
+enum class Stage { Generate, Consolidate, Fault, Biaxial };
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage);
 
 // Experiment keys set from outside an experiment file (a sweep file, config/sweep.h).  A dotted
