@@ -24,6 +24,10 @@ void register_bench(CLI::App& app) {
                  "(80 g, its own time step, refreshes and captures)")
       ->capture_default_str();
   c->add_option("--throw", opt->throw_m, "fault case: the throw to reach, m")->capture_default_str();
+  c->add_option("--rolling-friction", opt->rolling_friction,
+                "disk-disk rolling resistance mu_r (0: none; its cost against none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("--json", *json, "print one JSON object");
   c->callback([opt, json] {
     const BenchResult r = run_benchmark(*opt);

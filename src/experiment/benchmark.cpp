@@ -67,6 +67,7 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   mat.mu = 0.73;
   mat.alpha = 0.7;
   add_bed(w, t, mat);
+  w.set_rolling_friction(opt.rolling_friction);
   // Walls: floor y = 0 and sides x = +-0.5; wall kn = ball kn so the contact is 2e7 N/m in
   // series with 6e12 ~ the README's 2e7 (we use the 6e12 wall in series, as PFC does).
   Wall floor{-0.5, 0.0, 0.5, 0.0};
@@ -141,6 +142,8 @@ BenchResult run_fault_benchmark(const BenchOptions& opt) {
   mat.alpha = c.contact.local_damping;
   add_bed(w, t, mat);
   apply_depth_stiffness(w, law);
+  w.set_rolling_friction(opt.rolling_friction);
+  c.contact.rolling_friction = opt.rolling_friction;
   w.step(1);  // (a world saved before its first step has no lists, and load_state refuses it)
 
   // the stage reads its bed from a specimen file and writes a stage folder: a scratch folder

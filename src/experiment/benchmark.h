@@ -25,6 +25,7 @@ struct BenchOptions {
   double g_level = 80.0;
   int threads = 1;
   double skin = 0.3e-3;     // Verlet skin, m (the LAMMPS deck uses 0.3 mm)
+  double rolling_friction = 0.0;  // disk-disk rolling resistance mu_r (0: none, as LAMMPS's deck)
 };
 
 struct BenchResult {

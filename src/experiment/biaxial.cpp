@@ -53,6 +53,7 @@ struct BiaxialProgress {
   double solid_fraction = 0;
   double next_record = 0;           // the axial strain of the next curve point
   double best_friction_deg = -1;    // the largest mobilised friction angle so far
+  double servo_left = 0, servo_right = 0;  // the side plates' integral speeds (Servo), m/s
   std::vector<double> theta0;       // each disk's rotation when shearing began
   std::vector<BiaxialSample> curve;
 };
@@ -72,6 +73,8 @@ struct scarp::record::Fields<scarp::BiaxialProgress> {
     f("solid_fraction", r.solid_fraction);
     f("next_record", r.next_record);
     f("best_friction_deg", r.best_friction_deg);
+    f("servo_left", r.servo_left);
+    f("servo_right", r.servo_right);
     f("theta0", r.theta0);
     f("curve", r.curve);
   }
@@ -121,6 +124,7 @@ constexpr std::size_t kBottomWall = 0, kTopWall = 1, kRightWall = 2, kLeftWall =
 constexpr long kServoEvery = 1;    // steps between plate velocity updates (PFC: every step)
 constexpr long kCheckEvery = 200;  // steps between equilibrium checks and checkpoints
 constexpr double kServoGain = 0.5; // fraction of a plate's force error corrected per update
+constexpr double kServoIntegral = 0.01;  // the integral part's rate, per update
 
 double mean_diameter(const SpecimenConfig& sp) {
   double d = 0, w = 0;
@@ -182,13 +186,21 @@ double plate_stress(const World& w, int group, const Box& b) {
 
 // Plate servo (PFC's): the speed that corrects a fraction of the force error by the next
 // update, from the contact stiffness and the number of disks along the plate; inward > 0.
+// While the specimen shears, the side plates must follow its dilation at a speed that grows
+// with its width: a proportional servo lags it by an error in proportion (15-25 % of sigma3
+// at the default size), so there an integral part (*integral, kept in the progress record)
+// learns that speed and the proportional part corrects about it.
 struct Servo {
   double target_Pa, kn, d, vmax;
-  void update(World& w, int group, const Box& b) const {
+  void update(World& w, int group, const Box& b, double* integral = nullptr) const {
     const double L = (group == kBottom || group == kTop) ? b.width() : b.height();
     const double contacts = std::max(1.0, L / d);
     const double err_N = (target_Pa - plate_stress(w, group, b)) * L;
     double v = kServoGain * err_N / (kn * contacts * w.dt() * static_cast<double>(kServoEvery));
+    if (integral) {
+      *integral = std::clamp(*integral + kServoIntegral * v, -vmax, vmax);
+      v += *integral;
+    }
     v = std::clamp(v, -vmax, vmax);
     switch (group) {
       case kBottom: w.set_group_velocity(group, 0.0, v); break;
@@ -296,8 +308,8 @@ void shear(World& w, const ExperimentConfig& c, const Servo& sv, double rate, Bi
   for (;;) {
     step_to_multiple(w, kServoEvery);
     const Box b = box_of(w);
-    sv.update(w, kLeft, b);
-    sv.update(w, kRight, b);
+    sv.update(w, kLeft, b, &p.servo_left);
+    sv.update(w, kRight, b, &p.servo_right);
     const double e1 = (p.height0_m - b.height()) / p.height0_m;
     if (e1 >= p.next_record || e1 >= end) {
       p.curve.push_back(sample(w, p, b));
@@ -415,9 +427,15 @@ void draw_rotation(const std::string& stem, const World& w, const std::vector<do
     x.push_back(w.x()[i] * 1e3), y.push_back(w.y()[i] * 1e3), r.push_back(w.radius()[i] * 1e3);
     rot.push_back((w.theta()[i] - (i < theta0.size() ? theta0[i] : 0.0)) * 180.0 / std::numbers::pi);
   }
+  // the colour range: the 98th percentile of |rotation| (a few disks spin far more than the
+  // band's and would wash the band out)
+  std::vector<double> mag;
+  for (const double v : rot) mag.push_back(std::fabs(v));
+  std::sort(mag.begin(), mag.end());
+  const double top = mag.empty() ? 1.0 : std::max(1.0, mag[static_cast<std::size_t>(0.98 * static_cast<double>(mag.size() - 1))]);
   ax.title(title).xlabel("x (mm)").ylabel("y (mm)").equal_aspect().tight().grid(false);
   ax.disks({.x = x, .y = y, .r = r, .value = rot, .cmap = plot::Colormap::Diverging,
-            .symmetric = true, .colorbar_label = "rotation since shearing began (°)"});
+            .vmin = -top, .vmax = top, .colorbar_label = "rotation since shearing began (°)"});
   plot::save(fig, stem);
 }
 
