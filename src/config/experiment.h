@@ -101,7 +101,7 @@ struct BiaxialConfig {             // [biaxial]  (scarp biaxial: the material's 
   double aspect_ratio = 2.0;       // height / width
   std::vector<double> confining_kPa = {2, 25, 50, 100};  // sigma3 of each test
   double axial_strain_end = 0.15;  // compress to this axial strain
-  double max_inertial_number = 2e-4;  // the strain rate keeps I = 2 eps_dot d sqrt(rho / sigma3) at this
+  double max_inertial_number = 5e-5;  // the strain rate keeps I = 2 eps_dot d sqrt(rho / sigma3) at this
   double servo_tolerance = 0.01;   // the servoed walls hold sigma3 within this fraction
   double record_every = 0.001;     // a curve point every this much axial strain
 };

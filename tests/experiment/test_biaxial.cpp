@@ -29,6 +29,8 @@ ExperimentConfig small(const std::string& out) {
   c.biaxial.confining_kPa = {50};
   c.biaxial.axial_strain_end = 0.06;
   c.biaxial.record_every = 0.002;
+  c.biaxial.max_inertial_number = 2e-4;  // 4x the default's rate: these test mechanics, not
+                                         // the converged strength (docs/biaxial.md)
   c.output.dir = out;
   c.output.vtk = false;
   c.output.figures = false;
