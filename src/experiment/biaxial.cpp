@@ -246,8 +246,8 @@ World start_test(const ExperimentConfig& c, const GenerateResult& g, double sigm
   World w = load_specimen(g.specimen_path);
   w.set_threads(c.threads);
   w.set_g_level(0.0);
-  Box b{c.biaxial.width_disks * mean_diameter(c.specimen) * -0.5,
-        c.biaxial.width_disks * mean_diameter(c.specimen) * 0.5, 0.0, 0.0};
+  const double half_width = 0.5 * c.biaxial.width_disks * mean_diameter(c.specimen);
+  Box b{-half_width, half_width, 0.0, 0.0};
   for (std::size_t i = 0; i < w.size(); ++i) b.y_t = std::max(b.y_t, w.y()[i] + w.radius()[i]);
   make_plates(w, b, c.contact);
   // Eq. 13 at the depth where the 1 g overburden of the generated bed is sigma3
@@ -333,8 +333,8 @@ void shear(World& w, const ExperimentConfig& c, const Servo& sv, double rate, Bi
   for (const int g : {kBottom, kTop, kRight, kLeft}) w.set_group_velocity(g, 0.0, 0.0);
 }
 
-BiaxialTestResult test_result(const ExperimentConfig& c, const BiaxialProgress& p, double sigma3_Pa,
-                              double kn, double rate, long disks) {
+BiaxialTestResult test_result(const BiaxialProgress& p, double sigma3_Pa, double kn, double rate,
+                              long disks) {
   BiaxialTestResult r;
   r.confining_Pa = sigma3_Pa;
   r.disks = disks;
@@ -369,7 +369,6 @@ BiaxialTestResult test_result(const ExperimentConfig& c, const BiaxialProgress& 
   r.poisson = st.poisson;
   r.missing = st.missing;
   r.peak_friction_particles_deg = analysis::biaxial_strength(particles, 0.05, 0.01).peak_friction_deg;
-  (void)c;
   return r;
 }
 
@@ -564,7 +563,7 @@ BiaxialTestResult run_test(const ExperimentConfig& c, const GenerateResult& g, d
                  4.0 * rate * c.biaxial.aspect_ratio * c.biaxial.width_disks * d};
   if (p.phase == 1) consolidate_isotropically(w, c, sv, p, ckpt, ctx, label);
   shear(w, c, sv, rate, p, ckpt, ctx, label);
-  BiaxialTestResult r = test_result(c, p, sigma3_Pa, kn, rate, static_cast<long>(w.size()));
+  BiaxialTestResult r = test_result(p, sigma3_Pa, kn, rate, static_cast<long>(w.size()));
   r.seconds = wall_seconds() - t0;
   write_test_outputs(c, ctx.dir, w, p, r, label);
   write_stage_done(ctx.dir, kStage, fp, r);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 #include <numbers>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "engine/contact_law.h"
@@ -32,6 +34,34 @@ inline Wall wall(double ax, double ay, double bx, double by, double mu = 0.0, in
 }
 
 inline double disk_mass(double density, double r) { return density * std::numbers::pi * r * r; }
+
+// A world's saved state as bytes, and a world loaded from them.
+inline std::string save(const World& w) {
+  std::ostringstream o(std::ios::binary);
+  w.save_state(o);
+  return o.str();
+}
+inline void load(World& w, const std::string& s) {
+  std::istringstream in(s, std::ios::binary);
+  w.load_state(in);
+}
+
+// Nine disks in a walled column on a floor (wall 0, group 0) that a test can drag sideways:
+// shear forces build and slide.  far_ball_now: a tenth disk far away (its later addition
+// forces a list rebuild).  mu_r > 0: rolling friction on the disks and half of it on the floor.
+inline void dragged_column(World& w, bool far_ball_now, double mu_r = 0.0) {
+  Wall floor = wall(-0.05, 0.0, 0.05, 0.0, 0.6, 0);
+  floor.mu_r = 0.5 * mu_r;
+  w.add_wall(floor);
+  w.add_wall(wall(-4e-3, 0.0, -4e-3, 0.02, 0.3));
+  w.add_wall(wall(4e-3, 0.02, 4e-3, 0.0, 0.3));
+  for (int k = 0; k < 3; ++k)
+    for (int row = 0; row < 3; ++row)
+      w.add_ball(-2.2e-3 + 2.2e-3 * k + (row % 2) * 0.3e-3, 1.05e-3 + 2.1e-3 * row,
+                 1.0e-3 - 0.05e-3 * k, material(1e7, 0.4 + 0.1 * row, 0.7));
+  if (far_ball_now) w.add_ball(0.5, 0.5, 1e-3, material(1e7, 0.5, 0.7));
+  if (mu_r > 0.0) w.set_rolling_friction(mu_r);
+}
 
 // A hexagonal pile of equal disks resting on a floor: cheap to build, quiet to step.
 inline World pile(int threads, int cols, int rows) {

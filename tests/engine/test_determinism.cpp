@@ -21,7 +21,9 @@
 #include "physics_util.h"
 
 using namespace scarp;
+using scarp::testing::load;
 using scarp::testing::material;
+using scarp::testing::save;
 using scarp::testing::wall;
 
 namespace {
@@ -61,17 +63,6 @@ World::Settings settings(int threads) {
   s.threads = threads;
   s.serial_below = 0;  // a small pack: parallel anyway, or there would be nothing to compare
   return s;
-}
-
-std::string save(const World& w) {
-  std::ostringstream o(std::ios::binary);
-  w.save_state(o);
-  return o.str();
-}
-
-void load(World& w, const std::string& s) {
-  std::istringstream in(s, std::ios::binary);
-  w.load_state(in);
 }
 
 // The settled pack, built once (1 thread) and shared by the tests as a saved state.

@@ -95,16 +95,7 @@ TEST(History, StaticShearForceKeptAcrossRebuild) {
 TEST(History, ForcedRebuildLeavesDynamicsBitIdentical) {
   // A disk dragged by a moving frictional floor under a fixed block of other disks: shear
   // forces build and slide; rebuilding the lists at any moment must change nothing.
-  auto build = [](World& w, bool far_ball_now) {
-    w.add_wall(wall(-0.05, 0.0, 0.05, 0.0, 0.6, 0));
-    w.add_wall(wall(-4e-3, 0.0, -4e-3, 0.02, 0.3));
-    w.add_wall(wall(4e-3, 0.02, 4e-3, 0.0, 0.3));
-    for (int k = 0; k < 3; ++k)
-      for (int row = 0; row < 3; ++row)
-        w.add_ball(-2.2e-3 + 2.2e-3 * k + (row % 2) * 0.3e-3, 1.05e-3 + 2.1e-3 * row,
-                   1.0e-3 - 0.05e-3 * k, material(1e7, 0.4 + 0.1 * row, 0.7));
-    if (far_ball_now) w.add_ball(0.5, 0.5, 1e-3, material(1e7, 0.5, 0.7));
-  };
+  const auto build = [](World& w, bool far_ball_now) { scarp::testing::dragged_column(w, far_ball_now); };
   World::Settings s;
   s.threads = 1;
   s.fixed_dt = 1e-5;  // the automatic step must not differ between the two worlds

@@ -21,23 +21,15 @@
 #include "physics_util.h"
 
 using namespace scarp;
+using scarp::testing::dragged_column;
+using scarp::testing::load;
 using scarp::testing::material;
+using scarp::testing::save;
 using scarp::testing::slope;
 using scarp::testing::wall;
 using scarp::testing::wall_contact;
 
 namespace {
-
-std::string save(const World& w) {
-  std::ostringstream o(std::ios::binary);
-  w.save_state(o);
-  return o.str();
-}
-
-void load(World& w, const std::string& s) {
-  std::istringstream in(s, std::ios::binary);
-  w.load_state(in);
-}
 
 const ContactRecord* pair_contact(const std::vector<ContactRecord>& cs, int i, int j) {
   for (const auto& c : cs)
@@ -240,26 +232,6 @@ TEST(Rolling, InclineThresholdAngleIsArctanMuR) {
   EXPECT_GT(none.travel, 1e-3);
 }
 
-namespace {
-
-// The dragged column of test_history.cpp with rolling friction on every contact: shear forces
-// and rolling moments build and slide.
-void dragged_column(World& w, bool far_ball_now, double mu_r) {
-  Wall floor = wall(-0.05, 0.0, 0.05, 0.0, 0.6, 0);
-  floor.mu_r = 0.5 * mu_r;
-  w.add_wall(floor);
-  w.add_wall(wall(-4e-3, 0.0, -4e-3, 0.02, 0.3));
-  w.add_wall(wall(4e-3, 0.02, 4e-3, 0.0, 0.3));
-  for (int k = 0; k < 3; ++k)
-    for (int row = 0; row < 3; ++row)
-      w.add_ball(-2.2e-3 + 2.2e-3 * k + (row % 2) * 0.3e-3, 1.05e-3 + 2.1e-3 * row,
-                 1.0e-3 - 0.05e-3 * k, material(1e7, 0.4 + 0.1 * row, 0.7));
-  if (far_ball_now) w.add_ball(0.5, 0.5, 1e-3, material(1e7, 0.5, 0.7));
-  w.set_rolling_friction(mu_r);
-}
-
-}  // namespace
-
 TEST(Rolling, HistoryKeptThroughRebuildsAndSaveLoad) {
   World::Settings s;
   s.threads = 1;
@@ -336,16 +308,8 @@ TEST(Rolling, OffComputesHashesAndSavesAsBefore) {
   World::Settings s;
   s.threads = 1;
   World a(s), b(s), c(s);
-  dragged_column(a, false, 0.0);  // set_rolling_friction(0): the default, set explicitly
-  for (World* w : {&b, &c}) {
-    w->add_wall(wall(-0.05, 0.0, 0.05, 0.0, 0.6, 0));
-    w->add_wall(wall(-4e-3, 0.0, -4e-3, 0.02, 0.3));
-    w->add_wall(wall(4e-3, 0.02, 4e-3, 0.0, 0.3));
-    for (int k = 0; k < 3; ++k)
-      for (int row = 0; row < 3; ++row)
-        w->add_ball(-2.2e-3 + 2.2e-3 * k + (row % 2) * 0.3e-3, 1.05e-3 + 2.1e-3 * row,
-                    1.0e-3 - 0.05e-3 * k, material(1e7, 0.4 + 0.1 * row, 0.7));
-  }
+  for (World* w : {&a, &b, &c}) dragged_column(*w, false);
+  a.set_rolling_friction(0.0);  // the default, set explicitly
   c.set_rolling_friction(0.4);  // on, then off again: the history is dropped
   c.step(10);
   c.set_rolling_friction(0.0);
