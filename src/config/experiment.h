@@ -80,6 +80,14 @@ struct CalibrationConfig {         // [calibration]  (MODEL.md section 7, Figs. 
   std::string measured_csv;        // optional: g_level, settlement_mm (fit B and m from it)
   double column_width_m = 0.0;     // > 0: calibrate on a periodic-free narrow column this wide
   bool enabled = false;            // part of `scarp run`?
+  // the strength part (scarp calibrate, issue 11): biaxial tests over the grid of
+  // strength_friction_grid x strength_rolling_friction_grid, the point nearest phi_deg and
+  // target_dilation_deg picked (analysis/strength_calibration.h); none when the grid is empty
+  std::vector<double> strength_rolling_friction_grid;  // contact.rolling_friction values
+  std::vector<double> strength_friction_grid;          // contact.friction values; empty: contact's
+  std::vector<double> strength_confining_kPa = {25, 100};  // sigma3 of each point's tests
+  double target_dilation_deg = 6.0;   // the sand's (about 6 deg, issue 11)
+  double strength_tolerance_deg = 1.0;  // peak angles within this of phi_deg count as equal
 };
 
 struct FaultConfig {               // [fault]  (MODEL.md sections 2, 3, 8)

@@ -115,6 +115,11 @@ void for_each_field(C& c, V&& v) {
   v("calibration", "measured_csv", b.measured_csv, Rule{});
   v("calibration", "column_width_m", b.column_width_m, nonneg("m"));
   v("calibration", "enabled", b.enabled, Rule{});
+  v("calibration", "strength_rolling_friction_grid", b.strength_rolling_friction_grid, Rule{.lo = 0, .distinct = true});
+  v("calibration", "strength_friction_grid", b.strength_friction_grid, Rule{.lo = 0, .distinct = true});
+  v("calibration", "strength_confining_kPa", b.strength_confining_kPa, Rule{.lo = 0, .lo_open = true, .nonempty = true, .increasing = true, .unit = "kPa"});
+  v("calibration", "target_dilation_deg", b.target_dilation_deg, Rule{.lo = -90, .hi = 90, .lo_open = true, .hi_open = true, .unit = "degrees"});
+  v("calibration", "strength_tolerance_deg", b.strength_tolerance_deg, Rule{.lo = 0, .hi = 90, .unit = "degrees"});
 
   auto& f = c.fault;
   v("fault", "dip_deg", f.dip_deg, Rule{.lo = 0, .hi = 90, .lo_open = true, .hi_open = true, .unit = "degrees"});
@@ -841,17 +846,32 @@ namespace {
 // Keys added after fingerprints existed, left out of them at their default, so that what was
 // run before they existed (which is what the default means) is still found and reused.
 bool added_key_at_default(const ExperimentConfig& c, std::string_view table, std::string_view key) {
+  if (table == "calibration") {
+    const CalibrationConfig& b = c.calibration;
+    const CalibrationConfig d;
+    return (key == "strength_rolling_friction_grid" && b.strength_rolling_friction_grid.empty()) ||
+           (key == "strength_friction_grid" && b.strength_friction_grid.empty()) ||
+           (key == "strength_confining_kPa" && b.strength_confining_kPa == d.strength_confining_kPa) ||
+           (key == "target_dilation_deg" && b.target_dilation_deg == d.target_dilation_deg) ||
+           (key == "strength_tolerance_deg" && b.strength_tolerance_deg == d.strength_tolerance_deg);
+  }
   if (table != "contact") return false;
   return (key == "rolling_friction" && c.contact.rolling_friction == 0.0) ||
          (key == "wall_rolling_friction" && c.contact.wall_rolling_friction == 0.0);
 }
 }  // namespace
 
+bool is_strength_calibration_key(std::string_view key) {
+  return key.starts_with("strength_") || key == "target_dilation_deg";
+}
+
 std::string fingerprint(const ExperimentConfig& config) {
   return fnv1a_hex("scarp-fingerprint-v2\n" +
                    dump_impl(config, [&config](std::string_view table, std::string_view key) {
-                     // (the biaxial test is a command of its own: the study does not use it)
-                     return !table.empty() && table != "output" && table != "biaxial" &&
+                     // (the biaxial test is a command of its own: the study uses its settings
+                     // only in the calibration's strength part)
+                     const bool biaxial = !config.calibration.strength_rolling_friction_grid.empty();
+                     return !table.empty() && table != "output" && (biaxial || table != "biaxial") &&
                             !added_key_at_default(config, table, key);
                    }));
 }
@@ -863,8 +883,13 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
     switch (stage) {
       case Stage::Generate: return false;
       case Stage::Biaxial: return table == "biaxial";
+      case Stage::Calibrate:  // the stiffness part's settings, and the strength part's
+        return table == "consolidation" || (table == "calibration" && key != "enabled") ||
+               (table == "biaxial" && !config.calibration.strength_rolling_friction_grid.empty());
       case Stage::Consolidate:
-        return table == "consolidation" || (table == "calibration" && key != "enabled");
+        // (the strength part's keys change no consolidation: calibrate_fingerprint adds them)
+        return table == "consolidation" ||
+               (table == "calibration" && key != "enabled" && !is_strength_calibration_key(key));
       case Stage::Fault:  // the bed's path to N g, not what consolidation measured on the way
         return table == "fault" ||
                (table == "consolidation" && key != "measure_radius_m" &&
@@ -875,6 +900,7 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
   const char* name = stage == Stage::Generate      ? "generate"
                      : stage == Stage::Consolidate ? "consolidate"
                      : stage == Stage::Biaxial     ? "biaxial"
+                     : stage == Stage::Calibrate   ? "calibrate"
                                                    : "fault";
   // v3: generation numbers the balls in cell order (the same physics with other rounding), so
   // a stage made by an earlier scarp is rerun, not reused beside newer ones

@@ -37,8 +37,9 @@ void validate_experiment(const ExperimentConfig& config, const std::string& name
 // source_path, written as a comment).  Used in the run log and to compare experiments.
 std::string dump_experiment(const ExperimentConfig& config);
 
-// A hash (16 hex digits) of the physics-relevant settings: every table except [output], and
-// not name, threads or source_path (results do not depend on them: runs are bit-identical for
+// A hash (16 hex digits) of the physics-relevant settings: every table except [output] and
+// [biaxial] ([biaxial] too when calibration.strength_rolling_friction_grid is set: the study's
+// calibration then runs biaxial tests), and not name, threads or source_path (results do not depend on them: runs are bit-identical for
 // any thread count).  Two configurations with the same fingerprint produce the same results.
 std::string fingerprint(const ExperimentConfig& config);
 
@@ -47,9 +48,14 @@ std::string fingerprint(const ExperimentConfig& config);
 // Consolidate: those, [consolidation] and [calibration] but calibration.enabled (its Eq. 2
 // comparison uses calibration.B_kPa and m); Fault (each g-level's run): [specimen],
 // [contact], [fault] and the [consolidation] keys that shape the bed (not measure_radius_m,
-// profile_points, profile_columns, which only say what consolidation measures).
-enum class Stage { Generate, Consolidate, Fault, Biaxial };
+// profile_points, profile_columns, which only say what consolidation measures).  The
+// calibration's strength keys (calibration.strength_*, target_dilation_deg) change no
+// consolidation and are left out of Consolidate's; Calibrate: Consolidate's, the strength
+// keys and, when the strength grid is not empty, [biaxial] (its tests' settings).
+enum class Stage { Generate, Consolidate, Fault, Biaxial, Calibrate };
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage);
+// calibration.strength_* and calibration.target_dilation_deg (key without its table)
+bool is_strength_calibration_key(std::string_view key);
 
 // Experiment keys set from outside an experiment file (a sweep file, config/sweep.h).  A dotted
 // key is a key of docs/experiment-file.md with its table ("fault.dip_deg"; "name" at the top).

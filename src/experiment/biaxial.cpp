@@ -529,7 +529,7 @@ Json stage_json(const BiaxialResult& r) {
 
 // One test: resumed from its checkpoint, or reused when finished.
 BiaxialTestResult run_test(const ExperimentConfig& c, const GenerateResult& g, double sigma3_Pa,
-                           const StageContext& ctx) {
+                           const StageContext& ctx, bool& reused) {
   const double t0 = wall_seconds();
   std::filesystem::create_directories(ctx.dir);
   ExperimentConfig one = c;
@@ -539,6 +539,7 @@ BiaxialTestResult run_test(const ExperimentConfig& c, const GenerateResult& g, d
   std::string why;
   if (auto done = finished_result<BiaxialTestResult>(ctx.dir, kStage, fp, &why)) {
     ctx.event("biaxial", "sigma3 = " + label + " kPa: finished before, reused");
+    reused = true;
     return *done;
   }
   if (!why.empty()) ctx.event("biaxial", "sigma3 = " + label + " kPa: rerun (" + why + ")");
@@ -603,6 +604,23 @@ std::string biaxial_test_dir_name(double sigma3_Pa) {
   return fmt::format("sigma3-{:g}kPa", sigma3_Pa * 1e-3);
 }
 
+std::optional<BiaxialResult> finished_biaxial(const ExperimentConfig& c, const std::string& dir) {
+  BiaxialResult res;
+  std::vector<double> p1, p3;
+  for (const double s3_kPa : c.biaxial.confining_kPa) {
+    ExperimentConfig one = c;
+    one.biaxial.confining_kPa = {s3_kPa * 1e3 * 1e-3};  // as run_test makes it, bit for bit
+    auto t = finished_result<BiaxialTestResult>(dir + "/" + biaxial_test_dir_name(s3_kPa * 1e3),
+                                                kStage, stage_fingerprint(one, Stage::Biaxial));
+    if (!t) return std::nullopt;
+    res.tests.push_back(*t);
+    p1.push_back(t->peak_sigma1_Pa), p3.push_back(t->peak_sigma3_Pa);
+  }
+  res.peak_envelope = analysis::mohr_coulomb_fit(p1, p3);
+  res.tests_reused = static_cast<int>(res.tests.size());
+  return res;
+}
+
 BiaxialResult run_biaxial(const ExperimentConfig& c, const StageContext& ctx) {
   const double t0 = wall_seconds();
   std::filesystem::create_directories(ctx.dir);
@@ -612,6 +630,8 @@ BiaxialResult run_biaxial(const ExperimentConfig& c, const StageContext& ctx) {
   gctx.dir = ctx.dir + "/generate";
   std::string why;
   std::optional<GenerateResult> g = finished_generate(gctx.dir, stage_fingerprint(sc, Stage::Generate), &why);
+  BiaxialResult res;
+  res.specimen_reused = g.has_value();
   if (g) {
     ctx.event("biaxial", "specimen generated before, reused: " + g->specimen_path);
   } else {
@@ -619,7 +639,6 @@ BiaxialResult run_biaxial(const ExperimentConfig& c, const StageContext& ctx) {
     forget_stage_done(gctx.dir);
     g = run_generate(sc, gctx);
   }
-  BiaxialResult res;
   res.specimen_path = g->specimen_path;
   res.disks = g->disks;
   res.solid_fraction = g->solid_fraction;
@@ -627,7 +646,9 @@ BiaxialResult run_biaxial(const ExperimentConfig& c, const StageContext& ctx) {
   for (const double s3_kPa : c.biaxial.confining_kPa) {
     StageContext tctx = ctx;
     tctx.dir = ctx.dir + "/" + biaxial_test_dir_name(s3_kPa * 1e3);
-    res.tests.push_back(run_test(c, *g, s3_kPa * 1e3, tctx));
+    bool reused = false;
+    res.tests.push_back(run_test(c, *g, s3_kPa * 1e3, tctx, reused));
+    res.tests_reused += reused;
     const BiaxialTestResult& t = res.tests.back();
     p1.push_back(t.peak_sigma1_Pa), p3.push_back(t.peak_sigma3_Pa);
     c1.push_back(t.critical_sigma1_Pa), c3.push_back(t.critical_sigma3_Pa);

@@ -113,6 +113,7 @@ struct scarp::record::Fields<scarp::CalibrateResult> {
   static constexpr const char* name = "calibrate-result";
   template <class S, class F>
   static void each(S& r, F&& f) {
+    f("stiffness", r.stiffness);
     f("analytic", r.analytic);
     f("measured_source", r.measured_source);
     f("measured_g", r.measured_g);
@@ -124,6 +125,7 @@ struct scarp::record::Fields<scarp::CalibrateResult> {
     f("pairs", r.pairs);
     f("best", r.best);
     f("best_by_marker", r.best_by_marker);
+    f("strength", r.strength);
     f("seconds", r.seconds);
   }
 };
@@ -494,12 +496,12 @@ void write_sweep_csv(const std::string& path, const CalibrateResult& r, const st
   write_csv(path, cols, data);
 }
 
-Json calibrate_summary_json(const ExperimentConfig& c, const CalibrateResult& r, const std::string& spath) {
+// The stiffness part's keys of summary.json (docs/outputs.md).
+void stiffness_summary_json(Json& j, const ExperimentConfig& c, const CalibrateResult& r,
+                            const std::string& spath) {
   const CalibrationConfig& cal = c.calibration;
   const std::vector<double>& G = c.consolidation.g_levels;
   const AnalyticCalibration& a = r.analytic;
-  Json j = Json::object();
-  j.set("stage", "calibrate");
   j.set("specimen_in", spath);
   Json an = Json::object();
   an.set("phi_deg", a.phi_deg);
@@ -575,6 +577,66 @@ Json calibrate_summary_json(const ExperimentConfig& c, const CalibrateResult& r,
                                         {"m", bm.m},
                                         {"rms_error_marker_mm", bm.marker_error.rms_mm}}));
   j.set("paper_best", Json::object({{"kn0_N_m", 0.5e7}, {"m", 0.4}}));
+}
+
+Json strength_summary_json(const StrengthCalibration& s) {
+  Json j = Json::object();
+  j.set("target_peak_friction_deg", s.target_peak_deg);
+  j.set("target_dilation_deg", s.target_dilation_deg);
+  j.set("tolerance_deg", s.tolerance_deg);
+  j.set("confining_kPa", numbers(s.confining_kPa));
+  Json ps = Json::array();
+  for (const StrengthPointResult& p : s.points) {
+    Json q = Json::object();
+    q.set("friction", p.friction).set("rolling_friction", p.rolling_friction).set("dir", p.dir);
+    q.set("disks", p.disks).set("solid_fraction", p.solid_fraction);
+    q.set("peak_friction_deg", p.mean_peak_friction_deg);
+    q.set("critical_friction_deg", p.mean_critical_friction_deg);
+    q.set("dilation_deg", p.mean_dilation_deg);
+    q.set("peak_friction_deg_by_test", numbers(p.peak_friction_deg));
+    q.set("critical_friction_deg_by_test", numbers(p.critical_friction_deg));
+    q.set("dilation_deg_by_test", numbers(p.dilation_deg));
+    q.set("envelope_friction_deg", p.envelope_friction_deg);
+    q.set("envelope_cohesion_kPa", p.envelope_cohesion_kPa);
+    q.set("seconds", p.seconds).set("reused", p.reused);
+    if (!p.missing.empty()) q.set("missing", Json::array(p.missing));
+    ps.push(q);
+  }
+  j.set("points", ps);
+  if (s.found) {
+    const StrengthPointResult& b = s.points[s.best];
+    j.set("picked", Json::object({{"friction", b.friction},
+                                  {"rolling_friction", b.rolling_friction},
+                                  {"peak_friction_deg", b.mean_peak_friction_deg},
+                                  {"dilation_deg", b.mean_dilation_deg},
+                                  {"within_tolerance", s.within_tolerance}}));
+  } else {
+    j.set("picked", Json());
+  }
+  j.set("rule", s.why);
+  Json in = Json::array();
+  for (std::size_t k = 0; k < s.interpolated_friction.size(); ++k) {
+    Json q = Json::object();
+    q.set("friction", s.interpolated_friction[k]);
+    q.set("rolling_friction_for_target", s.interpolated_rolling_friction[k]);
+    if (!s.interpolated_missing[k].empty()) q.set("missing", s.interpolated_missing[k]);
+    in.push(q);
+  }
+  j.set("rolling_friction_for_target_peak", in);
+  j.set("wall_time_s", s.seconds);
+  return j;
+}
+
+Json calibrate_summary_json(const ExperimentConfig& c, const CalibrateResult& r,
+                            const std::string& spath) {
+  Json j = Json::object();
+  j.set("stage", "calibrate");
+  std::vector<std::string> parts;
+  if (r.stiffness) parts.push_back("stiffness");
+  if (r.strength.ran) parts.push_back("strength");
+  j.set("parts", Json::array(parts));
+  if (r.stiffness) stiffness_summary_json(j, c, r, spath);
+  if (r.strength.ran) j.set("strength", strength_summary_json(r.strength));
   j.set("wall_time_s", r.seconds);
   j.set("threads", c.threads);
   return j;
@@ -582,18 +644,15 @@ Json calibrate_summary_json(const ExperimentConfig& c, const CalibrateResult& r,
 
 }  // namespace
 
-CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
-                              const CalibrateOptions& o) {
-  const double t0 = wall_seconds();
-  std::filesystem::create_directories(ctx.dir);
+namespace {
+
+// The stiffness part: the analytic chain, then the Kn0 and m sweeps against the measured curve.
+void run_stiffness(const ExperimentConfig& c, const StageContext& ctx, const std::string& spath,
+                   bool figures, CalibrateResult& r) {
   const CalibrationConfig& cal = c.calibration;
   const std::vector<double>& G = c.consolidation.g_levels;
-  if (G.empty()) throw InputError("consolidation.g_levels is empty");
   const double g0 = G.front();
-  const std::string spath =
-      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
-
-  CalibrateResult r;
+  r.stiffness = true;
   r.column_width_m = cal.column_width_m;
   measure_bed_basis(c, spath, r);
   {
@@ -607,8 +666,6 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
     for (double v : r.measured_settlement_m) s.push_back(v * 1e3);
     write_csv(ctx.dir + "/measured.csv", {"g_level", "settlement_mm"}, {r.measured_g, s});
   }
-
-  // the sweeps
   r.pairs = calibration_pairs(cal);
   for (std::size_t k = 0; k < r.pairs.size(); ++k) {
     CalibrationPair& p = r.pairs[k];
@@ -618,21 +675,45 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
         compare(p.g_levels, p.settlement_marker_m, r.measured_g, r.measured_settlement_m, g0);
   }
   pick_best(r);
-
   write_sweep_csv(ctx.dir + "/sweep.csv", r, G);
-  if (o.figures && c.output.figures) {
+  if (figures) {
     draw_sweep(ctx.dir + "/settlement_kn0", r, true,
                "Kn0 sweep at m " + g_label(cal.m_for_kn0_sweep) + " (cf. paper Fig. 15)", c);
     draw_sweep(ctx.dir + "/settlement_m", r, false,
                "m sweep at Kn0 " + kn0_text(cal.kn0_for_m_sweep) + " (cf. paper Fig. 16)", c);
     if (r.measured_source != "eq2") draw_measured_fit(ctx.dir + "/measured_fit", r, g0);
   }
-  r.seconds = wall_seconds() - t0;
-  write_json(ctx.dir + "/summary.json", calibrate_summary_json(c, r, spath));
-  write_stage_done(ctx.dir, kStage, stage_fingerprint(c, Stage::Consolidate), r);
   const CalibrationPair& b = r.pairs[r.best];
   ctx.event("calibrate", "best: Kn0 " + kn0_text(b.kn0_N_m) + ", m " + g_label(b.m) + ", RMS " +
                              fmt::format("{:.4f}", b.error.rms_mm) + " mm");
+}
+
+}  // namespace
+
+std::string calibrate_fingerprint(const ExperimentConfig& c, const CalibrateOptions& o) {
+  const std::string fp = stage_fingerprint(c, Stage::Calibrate);
+  if (o.stiffness && o.strength) return fp;
+  return fp + (o.stiffness ? " part stiffness" : " part strength");
+}
+
+CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
+                              const CalibrateOptions& o) {
+  const double t0 = wall_seconds();
+  if (c.consolidation.g_levels.empty()) throw InputError("consolidation.g_levels is empty");
+  const bool strength = o.strength && !c.calibration.strength_rolling_friction_grid.empty();
+  if (!o.stiffness && !strength)
+    throw InputError(o.strength ? "calibration.strength_rolling_friction_grid is empty: the "
+                                  "strength part has nothing to calibrate"
+                                : "calibrate: neither part asked for");
+  std::filesystem::create_directories(ctx.dir);
+  const std::string spath =
+      o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
+  CalibrateResult r;
+  if (o.stiffness) run_stiffness(c, ctx, spath, o.figures && c.output.figures, r);
+  if (strength) r.strength = run_strength_calibration(c, ctx);
+  r.seconds = wall_seconds() - t0;
+  write_json(ctx.dir + "/summary.json", calibrate_summary_json(c, r, spath));
+  write_stage_done(ctx.dir, kStage, calibrate_fingerprint(c, o), r);
   return r;
 }
 

@@ -28,6 +28,11 @@
 //
 // calibration.column_width_m > 0: every pair consolidates a column of that width cut from the
 // middle of the bed, between two walls (consolidate.h cut_column); the summary says so.
+//
+// Strength part (calibrate_strength.h): with calibration.strength_rolling_friction_grid set,
+// biaxial tests of the disk material over the (friction, rolling friction) grid, in
+// <stage>/strength/, and the point nearest the sand's phi' and psi picked.  Either part can run
+// alone (CalibrateOptions; `scarp calibrate --part`).
 #pragma once
 
 #include <optional>
@@ -36,6 +41,7 @@
 
 #include "analysis/consolidation.h"
 #include "config/experiment.h"
+#include "experiment/calibrate_strength.h"
 #include "experiment/stage.h"
 
 namespace scarp {
@@ -69,6 +75,7 @@ struct CalibrationPair {
 };
 
 struct CalibrateResult {
+  bool stiffness = false;       // the stiffness part ran (the fields down to best_by_marker)
   AnalyticCalibration analytic;
   std::string measured_source;  // "eq2" or the CSV path
   std::vector<double> measured_g, measured_settlement_m;
@@ -78,20 +85,27 @@ struct CalibrateResult {
   std::vector<CalibrationPair> pairs;
   std::size_t best = 0;
   std::size_t best_by_marker = 0;  // by the marker-layer error (== best without markers)
+  StrengthCalibration strength;     // the strength part (strength.ran)
   double seconds = 0;
 };
 
 struct CalibrateOptions {
   std::string specimen_path;  // the 1 g bed; empty = <output.dir>/generate/specimen.scarp
   bool figures = true;        // (and output.figures)
+  bool stiffness = true;      // run the stiffness part
+  bool strength = true;       // run the strength part (when its grid is set)
 };
 
 CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx,
                               const CalibrateOptions& o = {});
 
+// What a finished calibration was made from: stage_fingerprint(c, Stage::Calibrate) (the bed,
+// its consolidation, the calibration's settings and, with a strength grid, [biaxial]) and the
+// parts run when not both.
+std::string calibrate_fingerprint(const ExperimentConfig& c, const CalibrateOptions& o = {});
+
 // The result of the finished calibration in `dir` (its done-manifest) when made by
-// `fingerprint` (stage_fingerprint(c, Stage::Consolidate): the bed, its consolidation and the
-// calibration settings; any when empty), else nullopt.
+// `fingerprint` (calibrate_fingerprint; any when empty), else nullopt.
 std::optional<CalibrateResult> finished_calibrate(const std::string& dir,
                                                   const std::string& fingerprint,
                                                   std::string* why = nullptr);

@@ -12,6 +12,7 @@
 #include "engine/profile.h"
 #include "engine/world.h"
 #include "experiment/bed_measure.h"
+#include "experiment/biaxial.h"
 #include "experiment/calibrate.h"
 #include "experiment/consolidate.h"
 #include "experiment/layout.h"
@@ -66,7 +67,7 @@ std::vector<StudyStage> study_stages(const ExperimentConfig& c, const std::strin
   if (c.calibration.enabled)
     st.push_back({layout::kCalibrate, "calibrate", [&c, root, &r](std::string& why) {
                     const std::string dir = layout::stage_dir(root, layout::kCalibrate);
-                    auto k = finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate), &why);
+                    auto k = finished_calibrate(dir, calibrate_fingerprint(c), &why);
                     if (k) r.calibrate = *k;
                     return k.has_value();
                   },
@@ -241,6 +242,81 @@ void consolidation_section(HtmlReport& rep, const ExperimentConfig& c, const Stu
           ", the Eq. 13 stiffness refreshed).");
   }
 
+}
+
+// The disk material's strength, measured by biaxial tests, beside the sand's (issue 11): from
+// the calibration's strength part (this run's, or a `scarp calibrate` in this folder), else from
+// a `scarp biaxial` in this folder made with this experiment's material, else said missing.
+void material_section(HtmlReport& rep, const ExperimentConfig& c, const StudyResult& r) {
+  const std::string root = c.output.dir;
+  const double mu = c.contact.friction, mur = c.contact.rolling_friction;
+  rep.section("Material strength");
+  const StrengthCalibration* s = r.calibrate.strength.ran ? &r.calibrate.strength : nullptr;
+  std::optional<CalibrateResult> earlier;
+  if (!s) {
+    earlier = finished_calibrate(layout::stage_dir(root, layout::kCalibrate), "");
+    if (earlier && earlier->strength.ran) s = &earlier->strength;
+  }
+  // the measured strength of this experiment's own disks, when measured
+  double phi = NAN, psi = NAN, phi_cs = NAN;
+  std::string source;
+  if (s) {
+    Table t;
+    t.caption = "Biaxial tests of the disk material (scarp calibrate's strength part; means over "
+                "sigma3 = " + [&] {
+                  std::string v;
+                  for (double x : s->confining_kPa) v += (v.empty() ? "" : ", ") + format_number(x);
+                  return v;
+                }() + " kPa)";
+    t.header = {"friction μ", "rolling friction μr", "peak φ (°)", "critical-state φ (°)",
+                "dilation ψ (°)", "envelope φ (°)", "envelope c (kPa)", "picked"};
+    for (std::size_t k = 0; k < s->points.size(); ++k) {
+      const StrengthPointResult& p = s->points[k];
+      t.add_row({p.friction, p.rolling_friction, p.mean_peak_friction_deg,
+                 p.mean_critical_friction_deg, p.mean_dilation_deg, p.envelope_friction_deg,
+                 p.envelope_cohesion_kPa, std::string(s->found && k == s->best ? "yes" : "")});
+      if (p.friction == mu && p.rolling_friction == mur) {
+        phi = p.mean_peak_friction_deg, psi = p.mean_dilation_deg, phi_cs = p.mean_critical_friction_deg;
+        source = "the calibration's point μ = " + format_number(mu) + ", μr = " + format_number(mur);
+      }
+    }
+    rep.table(t);
+    rep.paragraph((s->found ? "Picked: " : "None picked: ") + s->why + ".");
+    embed(rep, layout::stage_dir(root, layout::kCalibrate) + "/strength/strength",
+          "Friction and dilation angles against the rolling friction, with the sand's targets",
+          false);
+  }
+  if (!std::isfinite(phi)) {
+    if (const auto b = finished_biaxial(c, root + "/biaxial")) {
+      double sp = 0, sd = 0, sc = 0;
+      for (const BiaxialTestResult& t : b->tests)
+        sp += t.peak_friction_deg, sd += t.dilation_deg_at_peak, sc += t.critical_friction_deg;
+      const double n = static_cast<double>(b->tests.size());
+      phi = sp / n, psi = sd / n, phi_cs = sc / n;
+      source = "scarp biaxial in this folder (" + std::to_string(b->tests.size()) +
+               " tests; Mohr-Coulomb envelope φ " + format_number(b->peak_envelope.friction_deg, 3) +
+               "°, c " + format_number(b->peak_envelope.cohesion_Pa * 1e-3, 3) + " kPa)";
+    }
+  }
+  Comparison cmp;
+  cmp.caption = "This experiment's disks (μ = " + format_number(mu) + ", μr = " + format_number(mur) +
+                ") against the sand";
+  cmp.reference_label = "sand (paper)";
+  cmp.rows.push_back({.quantity = "peak friction angle φ′", .unit = "°", .simulated = phi,
+                      .reference = c.calibration.phi_deg, .tolerance = c.calibration.strength_tolerance_deg,
+                      .note = "the paper's Eq. 8 (calibration.phi_deg)"});
+  cmp.rows.push_back({.quantity = "dilation angle ψ at the peak", .unit = "°", .simulated = psi,
+                      .reference = c.calibration.target_dilation_deg,
+                      .note = "calibration.target_dilation_deg"});
+  cmp.rows.push_back({.quantity = "critical-state friction angle", .unit = "°", .simulated = phi_cs,
+                      .note = "the last 5 % of axial strain"});
+  rep.comparison(cmp);
+  rep.paragraph(std::isfinite(phi)
+                    ? "Measured by " + source + "; each angle is the mean of the tests' secant angles."
+                    : "This experiment's disk material has not been measured in this folder (shown "
+                      "as \u2014): `scarp biaxial` with this experiment file, or `scarp calibrate` "
+                      "with calibration.strength_rolling_friction_grid holding its rolling "
+                      "friction, measures it (docs/biaxial.md).");
 }
 
 // One fault run: its figures, its distortion zone by layer, its headline results.
@@ -427,6 +503,7 @@ std::string write_study_report(const ExperimentConfig& c, const StudyResult& r) 
   overview_section(rep, c, r);
   specimen_section(rep, c, r);
   consolidation_section(rep, c, r);
+  material_section(rep, c, r);
   faulting_section(rep, c, r);
   compared_section(rep, c, r);
   against_paper_section(rep, c, r);
