@@ -94,7 +94,11 @@ void register_calibrate(CLI::App& app) {
     co.strength = *part != "stiffness";
     const CalibrateResult r = run_calibrate(s.config, s.context("calibrate"), co);
     if (r.stiffness) print_stiffness(r);
-    if (r.strength.ran) print_strength(r.strength);
+    if (r.strength.ran)
+      print_strength(r.strength);
+    else if (co.strength)
+      std::printf("Strength: not calibrated (calibration.strength_rolling_friction_grid is "
+                  "empty)\n");
     std::printf("results: %s/calibrate\n", s.root().c_str());
   });
 }
