@@ -139,7 +139,7 @@ TEST(Calibrate, PicksThePairThatMadeTheMeasuredCurve) {
   c.contact.friction *= 0.5;
   const CalibrateResult r3 = run_calibrate(c, context(dir), o);
   for (const CalibrationPair& p : r3.pairs) EXPECT_FALSE(p.reused);
-  EXPECT_TRUE(finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate)));
+  EXPECT_TRUE(finished_calibrate(dir, calibrate_fingerprint(c, o)));
   c.contact.friction *= 2.0;
-  EXPECT_FALSE(finished_calibrate(dir, stage_fingerprint(c, Stage::Consolidate)));
+  EXPECT_FALSE(finished_calibrate(dir, calibrate_fingerprint(c, o)));
 }
