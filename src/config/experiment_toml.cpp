@@ -865,13 +865,25 @@ bool is_strength_calibration_key(std::string_view key) {
   return key.starts_with("strength_") || key == "target_dilation_deg";
 }
 
+namespace {
+// The strength part's settings where they change nothing: its keys when its grid is empty;
+// [biaxial] when it is empty or not the study's (the biaxial command is its own), and always
+// biaxial.confining_kPa (the strength part's tests use calibration.strength_confining_kPa).
+bool unused_strength_setting(const ExperimentConfig& c, std::string_view table, std::string_view key) {
+  const bool grid = !c.calibration.strength_rolling_friction_grid.empty();
+  if (table == "calibration") return !grid && is_strength_calibration_key(key);
+  if (table == "biaxial") return !grid || key == "confining_kPa";
+  return false;
+}
+}  // namespace
+
 std::string fingerprint(const ExperimentConfig& config) {
   return fnv1a_hex("scarp-fingerprint-v2\n" +
                    dump_impl(config, [&config](std::string_view table, std::string_view key) {
                      // (the biaxial test is a command of its own: the study uses its settings
                      // only in the calibration's strength part)
-                     const bool biaxial = !config.calibration.strength_rolling_friction_grid.empty();
-                     return !table.empty() && table != "output" && (biaxial || table != "biaxial") &&
+                     return !table.empty() && table != "output" &&
+                            !unused_strength_setting(config, table, key) &&
                             !added_key_at_default(config, table, key);
                    }));
 }
@@ -884,8 +896,9 @@ std::string stage_fingerprint(const ExperimentConfig& config, Stage stage) {
       case Stage::Generate: return false;
       case Stage::Biaxial: return table == "biaxial";
       case Stage::Calibrate:  // the stiffness part's settings, and the strength part's
+        if (unused_strength_setting(config, table, key)) return false;
         return table == "consolidation" || (table == "calibration" && key != "enabled") ||
-               (table == "biaxial" && !config.calibration.strength_rolling_friction_grid.empty());
+               table == "biaxial";
       case Stage::Consolidate:
         // (the strength part's keys change no consolidation: calibrate_fingerprint adds them)
         return table == "consolidation" ||

@@ -38,8 +38,9 @@ void validate_experiment(const ExperimentConfig& config, const std::string& name
 std::string dump_experiment(const ExperimentConfig& config);
 
 // A hash (16 hex digits) of the physics-relevant settings: every table except [output] and
-// [biaxial] ([biaxial] too when calibration.strength_rolling_friction_grid is set: the study's
-// calibration then runs biaxial tests), and not name, threads or source_path (results do not depend on them: runs are bit-identical for
+// [biaxial] ([biaxial] but its confining_kPa too when calibration.strength_rolling_friction_grid
+// is set: the study's calibration then runs biaxial tests; the strength keys only then), and
+// not name, threads or source_path (results do not depend on them: runs are bit-identical for
 // any thread count).  Two configurations with the same fingerprint produce the same results.
 std::string fingerprint(const ExperimentConfig& config);
 
@@ -50,8 +51,9 @@ std::string fingerprint(const ExperimentConfig& config);
 // [contact], [fault] and the [consolidation] keys that shape the bed (not measure_radius_m,
 // profile_points, profile_columns, which only say what consolidation measures).  The
 // calibration's strength keys (calibration.strength_*, target_dilation_deg) change no
-// consolidation and are left out of Consolidate's; Calibrate: Consolidate's, the strength
-// keys and, when the strength grid is not empty, [biaxial] (its tests' settings).
+// consolidation and are left out of Consolidate's; Calibrate: Consolidate's and, when the
+// strength grid is not empty, the strength keys and [biaxial] but biaxial.confining_kPa (the
+// strength tests' settings; the whole experiment's fingerprint takes them the same way).
 enum class Stage { Generate, Consolidate, Fault, Biaxial, Calibrate };
 std::string stage_fingerprint(const ExperimentConfig& config, Stage stage);
 // calibration.strength_* and calibration.target_dilation_deg (key without its table)

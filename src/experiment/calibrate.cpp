@@ -692,7 +692,8 @@ void run_stiffness(const ExperimentConfig& c, const StageContext& ctx, const std
 
 std::string calibrate_fingerprint(const ExperimentConfig& c, const CalibrateOptions& o) {
   const std::string fp = stage_fingerprint(c, Stage::Calibrate);
-  if (o.stiffness && o.strength) return fp;
+  // (without a strength grid, "both" runs the stiffness part alone: the same calibration)
+  if (c.calibration.strength_rolling_friction_grid.empty() || (o.stiffness && o.strength)) return fp;
   return fp + (o.stiffness ? " part stiffness" : " part strength");
 }
 
@@ -710,7 +711,7 @@ CalibrateResult run_calibrate(const ExperimentConfig& c, const StageContext& ctx
       o.specimen_path.empty() ? layout::generated_specimen(c.output.dir) : o.specimen_path;
   CalibrateResult r;
   if (o.stiffness) run_stiffness(c, ctx, spath, o.figures && c.output.figures, r);
-  if (strength) r.strength = run_strength_calibration(c, ctx);
+  if (strength) r.strength = run_strength_calibration(c, ctx, o.figures);
   r.seconds = wall_seconds() - t0;
   write_json(ctx.dir + "/summary.json", calibrate_summary_json(c, r, spath));
   write_stage_done(ctx.dir, kStage, calibrate_fingerprint(c, o), r);

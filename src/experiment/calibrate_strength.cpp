@@ -184,7 +184,9 @@ ExperimentConfig strength_point_config(const ExperimentConfig& c, double frictio
   return p;
 }
 
-StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const StageContext& ctx) {
+StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const StageContext& ctx,
+                                             bool figures) {
+  figures = figures && c.output.figures;
   const CalibrationConfig& cal = c.calibration;
   if (cal.strength_rolling_friction_grid.empty())
     throw InputError("calibration.strength_rolling_friction_grid is empty: no strength to calibrate");
@@ -202,7 +204,16 @@ StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const St
                                        k + 1, s.points.size(), p.friction, p.rolling_friction));
     StageContext pc = ctx;
     pc.dir = ctx.dir + "/" + p.dir;
-    fill_point(run_biaxial(strength_point_config(c, p.friction, p.rolling_friction), pc), p);
+    ExperimentConfig pcfg = strength_point_config(c, p.friction, p.rolling_friction);
+    pcfg.output.figures = figures;
+    try {
+      fill_point(run_biaxial(pcfg, pc), p);
+    } catch (const RunError& e) {
+      p.mean_peak_friction_deg = p.mean_critical_friction_deg = p.mean_dilation_deg = kNaN;
+      p.envelope_friction_deg = p.envelope_cohesion_kPa = kNaN;
+      p.missing = {std::string("the point's biaxial tests did not finish: ") + e.what()};
+      ctx.event("calibrate", "strength point " + p.dir + ": " + p.missing.front());
+    }
   }
   std::vector<analysis::StrengthPoint> pts;
   for (const StrengthPointResult& p : s.points)
@@ -221,7 +232,7 @@ StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const St
   }
   std::filesystem::create_directories(ctx.dir + "/strength");
   write_strength_csv(ctx.dir + "/strength/strength.csv", s);
-  if (c.output.figures) draw_strength(ctx.dir + "/strength/strength", s);
+  if (figures) draw_strength(ctx.dir + "/strength/strength", s);
   s.seconds = wall_seconds() - t0;
   ctx.event("calibrate", "strength: " + (s.found ? "picked " + s.why : s.why));
   return s;

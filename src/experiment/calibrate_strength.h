@@ -68,8 +68,12 @@ ExperimentConfig strength_point_config(const ExperimentConfig& c, double frictio
                                        double rolling_friction);
 
 // Runs (or reads back) every point in ctx.dir/strength and picks; writes strength.csv and the
-// figure.  Throws InputError when the rolling-friction grid is empty.
-StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const StageContext& ctx);
+// figure (and each point's figures) when `figures` and output.figures.  A point whose tests
+// fail to run (a RunError: a specimen that does not reach equilibrium) is reported missing with
+// the message and never picked; the others go on.  Throws InputError when the rolling-friction
+// grid is empty.
+StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const StageContext& ctx,
+                                             bool figures = true);
 
 }  // namespace scarp
 

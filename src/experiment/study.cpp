@@ -253,8 +253,13 @@ void material_section(HtmlReport& rep, const ExperimentConfig& c, const StudyRes
   rep.section("Material strength");
   const StrengthCalibration* s = r.calibrate.strength.ran ? &r.calibrate.strength : nullptr;
   std::optional<CalibrateResult> earlier;
-  if (!s) {
-    earlier = finished_calibrate(layout::stage_dir(root, layout::kCalibrate), "");
+  if (!s) {  // a `scarp calibrate` (both parts, or the strength part) of this experiment
+    const std::string dir = layout::stage_dir(root, layout::kCalibrate);
+    CalibrateOptions strength_only;
+    strength_only.stiffness = false;
+    earlier = finished_calibrate(dir, calibrate_fingerprint(c));
+    if (!earlier || !earlier->strength.ran)
+      earlier = finished_calibrate(dir, calibrate_fingerprint(c, strength_only));
     if (earlier && earlier->strength.ran) s = &earlier->strength;
   }
   // the measured strength of this experiment's own disks, when measured

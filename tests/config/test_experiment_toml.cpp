@@ -539,3 +539,31 @@ TEST(ExperimentToml, StageFingerprintsCoverWhatEachStageDependsOn) {
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.threads = 7; }), "0000");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.output.dir = "elsewhere"; }), "0000");
 }
+
+// The fingerprints of the default experiment, pinned: a finished stage is found again only by
+// its fingerprint, so a change here reruns every stage of every earlier run.  These are the
+// values of c4e4133 (before the strength calibration's keys) and later: a key added since is
+// left out of them at its default (added_key_at_default).
+TEST(ExperimentToml, DefaultFingerprintsAreUnchanged) {
+  ExperimentConfig c;
+  EXPECT_EQ(fingerprint(c), "7b14177b399a94f5");
+  EXPECT_EQ(stage_fingerprint(c, Stage::Generate), "08bad4e3f1243134");
+  EXPECT_EQ(stage_fingerprint(c, Stage::Consolidate), "bcdfe1f90bf603b8");
+  EXPECT_EQ(stage_fingerprint(c, Stage::Fault), "49ac77c72bd99f13");
+  EXPECT_EQ(stage_fingerprint(c, Stage::Biaxial), "15207a83a885ecba");
+  // rolling resistance on, another Eq. 2 B
+  c.contact.rolling_friction = 0.3;
+  c.calibration.B_kPa = 5000;
+  EXPECT_EQ(fingerprint(c), "3457cad47dea565e");
+  EXPECT_EQ(stage_fingerprint(c, Stage::Consolidate), "3b3654062c5b99e5");
+  // the strength keys change nothing while the strength grid is empty
+  c.calibration.target_dilation_deg = 10;
+  c.calibration.strength_confining_kPa = {50};
+  EXPECT_EQ(fingerprint(c), "3457cad47dea565e");
+  EXPECT_EQ(stage_fingerprint(c, Stage::Calibrate), stage_fingerprint([] {
+              ExperimentConfig d;
+              d.contact.rolling_friction = 0.3;
+              d.calibration.B_kPa = 5000;
+              return d;
+            }(), Stage::Calibrate));
+}

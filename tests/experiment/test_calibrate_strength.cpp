@@ -124,13 +124,39 @@ TEST(CalibrateStrength, PointsAreBiaxialStagesAndTheTargetPointIsPicked) {
   const StudyResult none;
   const std::string html = read_file(write_study_report(c2, none));
   EXPECT_NE(html.find("Material strength"), std::string::npos);
-  EXPECT_NE(html.find(format_number(s.points[0].mean_peak_friction_deg)), std::string::npos);
+  EXPECT_NE(html.find("point μ = 0.73, μr = 0; each angle"), std::string::npos);
   EXPECT_EQ(html.find("has not been measured"), std::string::npos);
-  // ... and says so when its material is not among the measured points
+  // ... and says so when its material is not among the measured points, or when the
+  // calibration in the folder was made for other settings (another specimen width)
   ExperimentConfig other = c2;
   other.contact.rolling_friction = 0.2;
   EXPECT_NE(read_file(write_study_report(other, none)).find("has not been measured"),
             std::string::npos);
+  ExperimentConfig wider = c2;
+  wider.biaxial.width_disks = 9;
+  EXPECT_NE(read_file(write_study_report(wider, none)).find("has not been measured"),
+            std::string::npos);
+}
+
+TEST(CalibrateStrength, PointsThatCannotReachEquilibriumAreMissingNotFatal) {
+  TempDir t("calibrate_strength_fail");
+  ExperimentConfig c = tiny(t.str());
+  c.specimen.settle_max_steps = 50;  // no specimen settles in 50 steps: every point fails
+  const std::string dir = t.str() + "/calibrate";
+  const CalibrateResult r = run_calibrate(c, context(dir), strength_only());
+  ASSERT_EQ(r.strength.points.size(), 2u);
+  for (const StrengthPointResult& p : r.strength.points) {
+    EXPECT_TRUE(std::isnan(p.mean_peak_friction_deg));
+    ASSERT_EQ(p.missing.size(), 1u);
+    EXPECT_NE(p.missing[0].find("did not finish"), std::string::npos) << p.missing[0];
+    EXPECT_NE(p.missing[0].find("no equilibrium"), std::string::npos) << p.missing[0];
+  }
+  EXPECT_FALSE(r.strength.found);
+  EXPECT_NE(r.strength.why.find("no point has its peak and dilation angles measured"),
+            std::string::npos);
+  // the stage still ends with its summary (picked: null) and manifest
+  EXPECT_TRUE(fs::exists(dir + "/stage.done"));
+  EXPECT_NE(read_file(dir + "/summary.json").find("\"picked\": null"), std::string::npos);
 }
 
 TEST(CalibrateStrength, NothingToCalibrateIsRefusedBeforeWork) {
@@ -174,6 +200,11 @@ TEST(CalibrateStrength, KeysAreCheckedAndChangeNoConsolidation) {
   wide.biaxial.width_disks = 30;
   EXPECT_NE(stage_fingerprint(grid, Stage::Calibrate), stage_fingerprint(wide, Stage::Calibrate));
   EXPECT_NE(fingerprint(grid), fingerprint(wide));
+  // (biaxial.confining_kPa is replaced by calibration.strength_confining_kPa)
+  ExperimentConfig confined = grid;
+  confined.biaxial.confining_kPa = {10};
+  EXPECT_EQ(stage_fingerprint(grid, Stage::Calibrate), stage_fingerprint(confined, Stage::Calibrate));
+  EXPECT_EQ(fingerprint(grid), fingerprint(confined));
   ExperimentConfig base_wide = base;
   base_wide.biaxial.width_disks = 30;
   EXPECT_EQ(stage_fingerprint(base, Stage::Calibrate), stage_fingerprint(base_wide, Stage::Calibrate));
