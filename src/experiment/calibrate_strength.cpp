@@ -43,7 +43,9 @@ double mean_over_tests(const std::vector<double>& v, const std::vector<double>& 
   return v.empty() ? kNaN : s / static_cast<double>(v.size());
 }
 
-void fill_point(const BiaxialResult& b, StrengthPointResult& p) {
+}  // namespace
+
+void fill_strength_point(const BiaxialResult& b, StrengthPointResult& p) {
   p.disks = b.disks;
   p.solid_fraction = b.solid_fraction;
   p.confining_kPa.clear(), p.peak_friction_deg.clear(), p.critical_friction_deg.clear(),
@@ -66,6 +68,8 @@ void fill_point(const BiaxialResult& b, StrengthPointResult& p) {
   p.seconds = b.seconds;
   p.reused = b.specimen_reused && b.tests_reused == static_cast<int>(b.tests.size());
 }
+
+namespace {
 
 void write_strength_csv(const std::string& path, const StrengthCalibration& s) {
   std::vector<std::string> cols = {"friction",        "rolling_friction", "phi_peak_deg",
@@ -207,7 +211,7 @@ StrengthCalibration run_strength_calibration(const ExperimentConfig& c, const St
     ExperimentConfig pcfg = strength_point_config(c, p.friction, p.rolling_friction);
     pcfg.output.figures = figures;
     try {
-      fill_point(run_biaxial(pcfg, pc), p);
+      fill_strength_point(run_biaxial(pcfg, pc), p);
     } catch (const RunError& e) {
       p.mean_peak_friction_deg = p.mean_critical_friction_deg = p.mean_dilation_deg = kNaN;
       p.envelope_friction_deg = p.envelope_cohesion_kPa = kNaN;

@@ -32,6 +32,8 @@
 
 namespace scarp {
 
+struct BiaxialResult;  // biaxial.h
+
 struct StrengthPointResult {
   double friction = 0, rolling_friction = 0;
   std::string dir;  // relative to the calibrate folder
@@ -62,6 +64,10 @@ struct StrengthCalibration {
 
 // The grid's points in order (friction outer, rolling friction inner), not yet measured.
 std::vector<StrengthPointResult> strength_points(const ExperimentConfig& c);
+
+// A point's measures from its biaxial stage: the means over the tests (NaN, with the reason,
+// when a test lacks one) and the peak envelope; friction, rolling friction and dir untouched.
+void fill_strength_point(const BiaxialResult& b, StrengthPointResult& p);
 
 // The experiment a point's biaxial tests run.
 ExperimentConfig strength_point_config(const ExperimentConfig& c, double friction,

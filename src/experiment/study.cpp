@@ -293,11 +293,9 @@ void material_section(HtmlReport& rep, const ExperimentConfig& c, const StudyRes
   }
   if (!std::isfinite(phi)) {
     if (const auto b = finished_biaxial(c, root + "/biaxial")) {
-      double sp = 0, sd = 0, sc = 0;
-      for (const BiaxialTestResult& t : b->tests)
-        sp += t.peak_friction_deg, sd += t.dilation_deg_at_peak, sc += t.critical_friction_deg;
-      const double n = static_cast<double>(b->tests.size());
-      phi = sp / n, psi = sd / n, phi_cs = sc / n;
+      StrengthPointResult p;
+      fill_strength_point(*b, p);
+      phi = p.mean_peak_friction_deg, psi = p.mean_dilation_deg, phi_cs = p.mean_critical_friction_deg;
       source = "scarp biaxial in this folder (" + std::to_string(b->tests.size()) +
                " tests; Mohr-Coulomb envelope φ " + format_number(b->peak_envelope.friction_deg, 3) +
                "°, c " + format_number(b->peak_envelope.cohesion_Pa * 1e-3, 3) + " kPa)";
