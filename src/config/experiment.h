@@ -102,6 +102,14 @@ struct FaultConfig {               // [fault]  (MODEL.md sections 2, 3, 8)
   double scan_x_min_m = -0.150;
   double scan_x_max_m = 0.850;
   double max_inertial_number = 1e-3;  // the automatic speed keeps I below this
+  // Local damping while the block moves; -1 = the bed's (contact.local_damping).  Issue 15's
+  // factor 6: a fault-stage setting, so that beds are shared.
+  double local_damping = -1.0;
+  // 0: the Eq. 13 stiffness as calibrated.  A g-level g_ref (>= 1): every contact stiffness of
+  // the fault run scaled so that kappa = Kn / (p t) at mid-depth is the value Eq. 13 gives at
+  // g_ref (issue 15's factor 1: kappa held at the 1 g value, with kappa_as_at_g = 1); the bed
+  // is settled at the scaled stiffness before the block moves.
+  double kappa_as_at_g = 0.0;
 };
 
 struct BiaxialConfig {             // [biaxial]  (scarp biaxial: the material's strength)

@@ -133,6 +133,8 @@ void for_each_field(C& c, V&& v) {
   v("fault", "scan_x_min_m", f.scan_x_min_m, Rule{.unit = "m"});
   v("fault", "scan_x_max_m", f.scan_x_max_m, Rule{.unit = "m"});
   v("fault", "max_inertial_number", f.max_inertial_number, Rule{.lo = 0, .hi = 1, .lo_open = true});
+  v("fault", "local_damping", f.local_damping, Rule{.lo = -1, .hi = 1, .hi_open = true});
+  v("fault", "kappa_as_at_g", f.kappa_as_at_g, Rule{.lo = 0, .unit = "g"});
 
   auto& bx = c.biaxial;
   v("biaxial", "width_disks", bx.width_disks, at_least(5));
@@ -611,6 +613,14 @@ void check_consistency(const ExperimentConfig& c, Ctx& ctx) {
                     num(f.throw_m) + " m; every snapshot throw must be <= the final throw");
       break;
     }
+  if (f.local_damping != -1.0 && f.local_damping < 0)
+    ctx.combo({"fault.local_damping"},
+              "'fault.local_damping' = " + num(f.local_damping) +
+                  " must be -1 (the bed's contact.local_damping) or in [0, 1)");
+  if (f.kappa_as_at_g != 0.0 && f.kappa_as_at_g < 1)
+    ctx.combo({"fault.kappa_as_at_g"},
+              "'fault.kappa_as_at_g' = " + num(f.kappa_as_at_g) +
+                  " g must be 0 (Eq. 13 as calibrated) or a g-level >= 1");
   if (!(f.scan_x_min_m < f.scan_x_max_m))
     ctx.combo({"fault.scan_x_min_m", "fault.scan_x_max_m"},
               "'fault.scan_x_min_m' = " + num(f.scan_x_min_m) +
@@ -855,6 +865,9 @@ bool added_key_at_default(const ExperimentConfig& c, std::string_view table, std
            (key == "target_dilation_deg" && b.target_dilation_deg == d.target_dilation_deg) ||
            (key == "strength_tolerance_deg" && b.strength_tolerance_deg == d.strength_tolerance_deg);
   }
+  if (table == "fault")
+    return (key == "local_damping" && c.fault.local_damping == -1.0) ||
+           (key == "kappa_as_at_g" && c.fault.kappa_as_at_g == 0.0);
   if (table != "contact") return false;
   return (key == "rolling_friction" && c.contact.rolling_friction == 0.0) ||
          (key == "wall_rolling_friction" && c.contact.wall_rolling_friction == 0.0);

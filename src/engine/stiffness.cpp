@@ -14,6 +14,11 @@ double depth_kn(const DepthStiffness& law, double depth, double g_level) {
   return law.kn0 * std::pow(g_level * d / law.reference_depth, law.exponent);
 }
 
+double kappa_holding_scale(const DepthStiffness& law, double depth, double g_ref, double g) {
+  if (g == g_ref) return 1.0;  // (the quotient below is 1 too, up to rounding)
+  return (depth_kn(law, depth, g_ref) / g_ref) / (depth_kn(law, depth, g) / g);
+}
+
 std::vector<double> surface_above_balls(const World& w, double column_width) {
   const std::size_t n = w.size();
   std::vector<double> out(n, 0.0);

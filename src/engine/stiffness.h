@@ -27,6 +27,13 @@ struct DepthStiffness {
 // Ball stiffness for a depth (m) and g-level.
 double depth_kn(const DepthStiffness& law, double depth, double g_level);
 
+// The factor on every stiffness that makes the dimensionless stiffness kappa = Kn / (p t) at
+// `depth` the same at g-level g as the law gives at g_ref.  The mean stress p at a depth is
+// proportional to the g-level, so the factor is (kn(g_ref) / g_ref) / (kn(g) / g):
+// (g / g_ref)^(1 - m) under Eq. 13 above its depth floor, g / g_ref for a constant Kn, and
+// exactly 1 at g = g_ref.
+double kappa_holding_scale(const DepthStiffness& law, double depth, double g_ref, double g);
+
 // Free-surface elevation (m) above each ball of the world.
 std::vector<double> surface_above_balls(const World& w, double column_width);
 

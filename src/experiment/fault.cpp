@@ -135,6 +135,23 @@ namespace {
 
 std::string num(double v) { return fmt::format("{}", v); }
 
+// The stiffness law while the block moves at N g: Eq. 13 as calibrated, or scaled so that
+// kappa at mid-depth is Eq. 13's at fault.kappa_as_at_g.
+double fault_stiffness_scale(const ExperimentConfig& c, double N) {
+  if (c.fault.kappa_as_at_g <= 0) return 1.0;
+  return kappa_holding_scale(depth_stiffness_from(c.contact), 0.5 * c.specimen.height_m,
+                             c.fault.kappa_as_at_g, N);
+}
+DepthStiffness fault_stiffness(const ExperimentConfig& c, double N) {
+  DepthStiffness law = depth_stiffness_from(c.contact);
+  law.kn0 *= fault_stiffness_scale(c, N);
+  return law;
+}
+// The local damping of every disk while the block moves.
+double fault_damping(const ExperimentConfig& c) {
+  return c.fault.local_damping >= 0 ? c.fault.local_damping : c.contact.local_damping;
+}
+
 // The stage's progress, saved in the checkpoint in front of the World state.
 struct FaultProgress {
   int phase = 1;          // 1: bringing the bed to N g; 2: faulting
@@ -142,7 +159,8 @@ struct FaultProgress {
   std::size_t level = 0;  // phase 1: index of the g-level being settled
   bool started = false;   // faulting has started (initial.scarp written, speed chosen)
   long check_every = 0;   // steps between checks
-  long steps_settle = 0;
+  long steps_settle = 0;  // (counted from bed_step: a resumed level's steps are all counted)
+  long bed_step = 0;      // the world's step count when the bed was loaded
   long start_step = 0;    // the step faulting started at
   double start_time = 0;  // the world's time then
   SpeedChoice speed;
@@ -186,7 +204,7 @@ struct scarp::record::Fields<scarp::FaultCapture> {
 template <>
 struct scarp::record::Fields<scarp::FaultProgress> {
   static constexpr const char* name = "fault-progress";
-  static constexpr int version = 2;
+  static constexpr int version = 3;
   template <class S, class F>
   static void each(S& r, F&& f) {
     f("phase", r.phase);
@@ -195,6 +213,7 @@ struct scarp::record::Fields<scarp::FaultProgress> {
     f("started", r.started);
     f("check_every", r.check_every);
     f("steps_settle", r.steps_settle);
+    f("bed_step", r.bed_step);
     f("start_step", r.start_step);
     f("start_time", r.start_time);
     f("speed", r.speed);
@@ -285,10 +304,12 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
   sp.set("shear_rate_1_s", r.speed.shear_rate_1_s);
   sp.set("mean_diameter_mm", r.speed.mean_diameter_m * 1e3);
   sp.set("band_width_mm", r.speed.band_width_m * 1e3);
-  {  // kappa at mid-depth: the Eq. 13 stiffness of two disks there, in series, over p
-    const double kn_ball = depth_kn(depth_stiffness_from(c.contact), 0.5 * c.specimen.height_m, r.g_level);
+  {  // kappa at mid-depth: the fault run's stiffness of two disks there, in series, over p
+    const double kn_ball = depth_kn(fault_stiffness(c, r.g_level), 0.5 * c.specimen.height_m, r.g_level);
     j.set("kappa_mid_depth",
           analysis::dimensionless_stiffness(law::series(kn_ball, kn_ball), r.speed.mean_stress_Pa));
+    j.set("stiffness_scale", fault_stiffness_scale(c, r.g_level));
+    j.set("local_damping", fault_damping(c));
   }
   j.set("disks", r.disks);
   j.set("steps_settle", r.steps_settle);
@@ -364,7 +385,9 @@ struct FaultPlan {
   double N = 0;                    // the g-level
   std::string stage;               // fault-<N>g, in messages
   std::string fp;                  // the stage fingerprint
-  DepthStiffness law;
+  DepthStiffness law;              // Eq. 13 as calibrated: the bed's, on its way to N g
+  DepthStiffness fault_law;        // while the block moves (fault_stiffness)
+  bool stiffened = false;          // fault_law is not law: the bed settles to it at N g first
   double ux = 0, uy = 0;           // the block's direction of motion
   std::vector<CapturePlan> captures;
   std::vector<double> scan_x;      // the surface scan's samples
@@ -376,6 +399,8 @@ FaultPlan plan_fault(const ExperimentConfig& c, double N) {
   pl.stage = fault_dir_name(N);
   pl.fp = stage_fingerprint(c, Stage::Fault);
   pl.law = depth_stiffness_from(c.contact);
+  pl.fault_law = fault_stiffness(c, N);
+  pl.stiffened = pl.fault_law.kn0 != pl.law.kn0;
   block_direction(c.fault.dip_deg, c.fault.sense, pl.ux, pl.uy);
   pl.captures = capture_plan(c.fault);
   pl.scan_x = analysis::uniform_samples(c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
@@ -400,7 +425,8 @@ void load_or_resume(const ExperimentConfig& c, const FaultPlan& pl, const StageC
   ctx.event(pl.stage, "bed " + r.bed + " (" + std::to_string(w.size()) + " disks, at " +
                           g_label(info.g_level) + " g)");
   p.from_g = info.g_level;
-  p.phase = std::fabs(info.g_level - pl.N) <= 1e-9 ? 2 : 1;
+  p.bed_step = w.step_count();
+  p.phase = std::fabs(info.g_level - pl.N) <= 1e-9 && !pl.stiffened ? 2 : 1;
   ContainerGeometry g = container_from(c, 1.0);
   g.sense = c.fault.sense;
   install_fault_face(w, g);
@@ -424,7 +450,8 @@ GuardLimits fault_guards(const ExperimentConfig& c, const World& w, double uy) {
   return guard_box(c.specimen.box_left_m - slip, c.specimen.box_right_m + slip, -slip, wall_top + slip);
 }
 
-// Phase 1: a bed of another g-level brought to N g through the consolidation's levels.
+// Phase 1: a bed of another g-level brought to N g through the consolidation's levels, and
+// settled at N g with the fault run's stiffness when that is not Eq. 13's (the last level).
 void bring_bed_to_g(const ExperimentConfig& c, const FaultPlan& pl, const StageContext& ctx,
                     const GuardLimits& guards, World& w, FaultProgress& p,
                     const std::function<void(long)>& save) {
@@ -433,13 +460,21 @@ void bring_bed_to_g(const ExperimentConfig& c, const FaultPlan& pl, const StageC
   so.check_every = p.check_every;
   for (; p.level < levels.size(); ++p.level) {
     const double g = levels[p.level];
-    if (w.settings().g_level != g) set_bed_g_level(w, g, pl.law);
-    so.stage = pl.stage + ": settling at " + g_label(g) + " g";
+    const bool last = p.level + 1 == levels.size();
+    const DepthStiffness& law = last ? pl.fault_law : pl.law;
+    so.stiffness = &law;
+    if (w.settings().g_level != g) set_bed_g_level(w, g, law);
+    else if (last && pl.stiffened) apply_depth_stiffness(w, law);  // (again on a resume: the same)
+    const std::string scaled =
+        last && pl.stiffened ? fmt::format(" with the stiffness x{:.4g} (fault.kappa_as_at_g)",
+                                           pl.fault_law.kn0 / pl.law.kn0)
+                             : std::string();
+    so.stage = pl.stage + ": settling at " + g_label(g) + " g" + scaled;
     if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
     const SettleResult sr = settle(w, so, ctx, save);
-    p.steps_settle += sr.steps;
+    p.steps_settle = w.step_count() - p.bed_step;
     if (ctx.progress) ctx.progress->end();
-    ctx.event(pl.stage, "settled at " + g_label(g) + " g in " + std::to_string(sr.steps) +
+    ctx.event(pl.stage, "settled at " + g_label(g) + " g" + scaled + " in " + std::to_string(sr.steps) +
                             " steps (ratio " + num(sr.ratio) + ")");
   }
   p.phase = 2;
@@ -450,7 +485,9 @@ void bring_bed_to_g(const ExperimentConfig& c, const FaultPlan& pl, const StageC
 void start_faulting(const ExperimentConfig& c, const FaultPlan& pl, const StageContext& ctx,
                     World& w, FaultProgress& p) {
   if (w.settings().g_level != pl.N)  // a bed recorded at N g whose world says otherwise
-    set_bed_g_level(w, pl.N, pl.law);
+    set_bed_g_level(w, pl.N, pl.fault_law);
+  if (c.fault.local_damping >= 0)
+    for (std::size_t i = 0; i < w.size(); ++i) w.set_ball_damping(i, c.fault.local_damping);
   save_specimen(ctx.dir + "/" + layout::kInitialSpecimen, w,
                 fault_specimen_info(c, pl.stage + "-initial", pl.fp, pl.N, w));
   write_markers(ctx.dir + "/" + layout::markers_name(0.0), w, w);
@@ -523,7 +560,7 @@ void drive_block(const ExperimentConfig& c, const FaultPlan& pl, const StageCont
     }
     {
       const Profile::Scope timed(ctx.profile, "stiffness refresh (Eq. 13)");
-      apply_depth_stiffness(w, pl.law);
+      apply_depth_stiffness(w, pl.fault_law);
     }
     const double h = current_throw(w, uy);
     if (ctx.progress) ctx.progress->throw_m(w.step_count(), h, c.fault.throw_m, c.specimen.height_m);

@@ -206,6 +206,22 @@ TEST(ExperimentToml, GLevelBelowOne) {
             std::string::npos);
 }
 
+TEST(ExperimentToml, FaultDampingAndKappaScale) {
+  EXPECT_EQ(error_of("[fault]\nlocal_damping = -0.5\n"),
+            "exp.toml:2:17: 'fault.local_damping' = -0.5 must be -1 (the bed's "
+            "contact.local_damping) or in [0, 1)");
+  EXPECT_NE(error_of("[fault]\nlocal_damping = 1\n").find("'fault.local_damping' = 1 is out of range"),
+            std::string::npos);
+  EXPECT_EQ(error_of("[fault]\nkappa_as_at_g = 0.5\n"),
+            "exp.toml:2:17: 'fault.kappa_as_at_g' = 0.5 g must be 0 (Eq. 13 as calibrated) or a "
+            "g-level >= 1");
+  EXPECT_NE(error_of("[fault]\nkappa_as_at_g = -1\n").find("must be >= 0 g"), std::string::npos);
+  const ExperimentConfig c =
+      parse_experiment("[fault]\nlocal_damping = 0\nkappa_as_at_g = 1\n", "exp.toml");
+  EXPECT_EQ(c.fault.local_damping, 0.0);
+  EXPECT_EQ(c.fault.kappa_as_at_g, 1.0);
+}
+
 TEST(ExperimentToml, BadSenseSuggests) {
   EXPECT_EQ(error_of("[fault]\nsense = \"revrse\"\n"),
             "exp.toml:2:9: 'fault.sense' = 'revrse' is not valid: must be \"reverse\" or "
@@ -536,6 +552,10 @@ TEST(ExperimentToml, StageFingerprintsCoverWhatEachStageDependsOn) {
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.calibration.B_kPa = 5000; }), "0101");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.calibration.enabled = true; }), "0001");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.dip_deg = 45; }), "0011");
+  // the fault stage's own damping and stiffness scale: beds are shared (issue 15's factors)
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.local_damping = 0.2; }), "0011");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.kappa_as_at_g = 1; }), "0011");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.local_damping = -1; }), "0000");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.threads = 7; }), "0000");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.output.dir = "elsewhere"; }), "0000");
 }

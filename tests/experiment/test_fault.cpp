@@ -23,6 +23,9 @@
 #include "fault_bed.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "io/json_reader.h"
+#include "engine/stiffness.h"
+#include "experiment/bed.h"
 
 using namespace scarp;
 using namespace scarp::fault_test;
@@ -321,6 +324,13 @@ FaultResult run_with_kills(const ExperimentConfig& c, double g, const std::strin
   }
 }
 
+// A number of a run's summary.json (NaN when missing).
+double summary_number(const std::string& dir, const char* key) {
+  const JsonValue j = read_json(dir + "/summary.json");
+  const JsonValue* v = j.find(key);
+  return v && v->is_number() ? v->number() : std::nan("");
+}
+
 }  // namespace
 
 TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
@@ -352,6 +362,7 @@ TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
     EXPECT_TRUE(r.resumed) << kill_after;
     EXPECT_EQ(r.state_hash, ref.state_hash) << kill_after;
     EXPECT_EQ(r.end_step, ref.end_step) << kill_after;
+    EXPECT_EQ(r.steps_settle, ref.steps_settle) << kill_after;  // a resumed level counted whole
     EXPECT_EQ(read_file(dir + "/profiles.csv"), ref_profiles) << kill_after;
     EXPECT_EQ(read_file(dir + "/reaction.csv"), ref_reaction) << kill_after;
     EXPECT_EQ(load_specimen(dir + "/specimen.scarp").state_hash(),
@@ -359,6 +370,90 @@ TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
     EXPECT_FALSE(fs::exists(dir + "/fault.ckpt"));  // removed once finished
   }
   }
+}
+
+// fault.kappa_as_at_g (issue 15's factor 1): at the run's own g-level the scale is exactly 1
+// and the run is the default run, bit for bit; at 4 g with kappa held at its 1 g value, every
+// disk's stiffness is Eq. 13's times (4 / 1)^(1 - m), the bed settles to it before the block
+// moves (more settling steps than the plain 4 g run), the summary's kappa is the 1 g run's,
+// and a run killed while settling or faulting resumes bit-identically.
+TEST(FaultStage, KappaHeldAtAnotherGLevel) {
+  TempDir t("fault_kappa");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.throw_m = 0.002;
+  c.fault.snapshot_throws_m = {};
+  const FaultResult ref1 = fault_tiny(c, 1.0, t.str() + "/ref1");
+  const FaultResult ref4 = fault_tiny(c, 4.0, t.str() + "/ref4");
+  ExperimentConfig k = c;
+  k.fault.kappa_as_at_g = 1.0;
+  const FaultResult same = fault_tiny(k, 1.0, t.str() + "/same");
+  EXPECT_EQ(same.state_hash, ref1.state_hash);
+  EXPECT_EQ(same.steps_settle, 0);
+  EXPECT_NE(same.fingerprint, ref1.fingerprint);  // another experiment all the same
+
+  const FaultResult r = fault_tiny(k, 4.0, t.str() + "/k4");
+  EXPECT_NE(r.state_hash, ref4.state_hash);
+  EXPECT_GE(r.steps_settle, ref4.steps_settle);  // the ramp, the last level at the new stiffness
+  const double m = c.contact.stiffness_exponent;
+  const double scale = std::pow(4.0, 1.0 - m);
+  // every disk's stiffness, against Eq. 13 at its depth (the final positions: the disks have
+  // moved a little since the last refresh, so to 1e-3)
+  const World w = load_specimen(t.str() + "/k4/specimen.scarp");
+  World eq13 = w;
+  apply_depth_stiffness(eq13, depth_stiffness_from(c.contact));
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    ASSERT_NEAR(w.kn()[i] / eq13.kn()[i], scale, 1e-3 * scale) << i;
+    ASSERT_NEAR(w.ks()[i] / eq13.ks()[i], scale, 1e-3 * scale) << i;
+  }
+  // a bed already at the run's g-level settles to a scaled stiffness before the block moves
+  ExperimentConfig soft = c;
+  soft.fault.kappa_as_at_g = 4.0;  // at 1 g: kappa held at its 4 g value, the disks softer
+  const FaultResult rs = fault_tiny(soft, 1.0, t.str() + "/soft1");
+  EXPECT_GT(rs.steps_settle, 0);
+  EXPECT_NEAR(summary_number(t.str() + "/soft1", "stiffness_scale"), std::pow(0.25, 1.0 - m), 1e-12);
+  EXPECT_NE(rs.state_hash, ref1.state_hash);
+  auto kappa = [](const std::string& dir) {
+    return summary_number(dir, "kappa_mid_depth");
+  };
+  const double k1 = kappa(t.str() + "/ref1"), k4 = kappa(t.str() + "/ref4");
+  EXPECT_NEAR(k4 / k1, std::pow(4.0, m - 1.0), 0.02 * k4 / k1);  // Eq. 13: kappa ~ N^(m - 1)
+  EXPECT_NEAR(kappa(t.str() + "/k4") / k1, 1.0, 0.02);  // (p from the bed measured at each g)
+  EXPECT_NEAR(summary_number(t.str() + "/k4", "stiffness_scale"), scale,
+              1e-12 * scale);
+
+  for (int kill_after : {1, 3, 12}) {
+    const std::string dir = t.str() + "/kill" + std::to_string(kill_after);
+    int kills = 0;
+    long kill_step = -1;
+    const FaultResult rk = run_with_kills(k, 4.0, dir, kill_after, kills, kill_step);
+    EXPECT_EQ(kills, 1) << kill_after;
+    EXPECT_TRUE(rk.resumed) << kill_after;
+    EXPECT_EQ(rk.state_hash, r.state_hash) << kill_after;
+    EXPECT_EQ(rk.steps_settle, r.steps_settle) << kill_after;
+  }
+}
+
+// fault.local_damping: every disk damps with it from the start of the block's motion (the
+// saved initial state too), the bed's contact.local_damping otherwise.
+TEST(FaultStage, LocalDampingOfTheFaultRun) {
+  TempDir t("fault_damping");
+  ExperimentConfig c = tiny_config(t.str());
+  c.fault.throw_m = 0.002;
+  c.fault.snapshot_throws_m = {};
+  const FaultResult ref = fault_tiny(c, 1.0, t.str() + "/ref");
+  const World w_ref = load_specimen(t.str() + "/ref/specimen.scarp");
+  for (double a : w_ref.damping()) ASSERT_EQ(a, c.contact.local_damping);
+  ExperimentConfig d = c;
+  d.fault.local_damping = 0.2;
+  const FaultResult r = fault_tiny(d, 1.0, t.str() + "/low");
+  EXPECT_NE(r.state_hash, ref.state_hash);
+  for (const char* f : {"/low/specimen.scarp", "/low/initial.scarp"}) {
+    const World w = load_specimen(t.str() + f);
+    for (double a : w.damping()) ASSERT_EQ(a, 0.2) << f;
+  }
+  EXPECT_EQ(summary_number(t.str() + "/low", "local_damping"), 0.2);
+  EXPECT_EQ(summary_number(t.str() + "/ref", "local_damping"),
+            c.contact.local_damping);
 }
 
 // A bed generated for another dip (its wall 5 along 60 degrees) faulted at 75 degrees: the
