@@ -66,7 +66,9 @@ void ThreadGovernor::report(long steps, double seconds) {
       stretch_ = o_.run_steps;
       settled_rate_ = 0;
     } else {
-      stretch_ = std::min(2 * stretch_, o_.max_run_steps);
+      // a probe that lost by far (a busy core: the probe's steps cost most) backs off faster
+      const long grow = rate < run_rate_ * o_.far_slower ? 4 : 2;
+      stretch_ = std::min(grow * stretch_, o_.max_run_steps);
       settled_rate_ = run_rate_;
     }
     since_probe_ = 0;

@@ -31,8 +31,10 @@ class SpinSleepBarrier {
 // Chooses the thread count of the next stretch of steps from the measured speeds.  It runs on
 // `max` threads, measuring its speed over chunks of `run_steps`; after a stretch it probes a neighbouring count (one fewer, or,
 // below max, one more first) for `probe_steps`, and keeps the probe's count when that was
-// faster by more than `margin`.  A probe that loses doubles the stretch before the next one (up
-// to `max_run_steps`), so a quiet machine pays under 1 % for the probes; a change of the
+// faster by more than `margin`.  A probe that loses doubles the stretch before the next one,
+// or quadruples it when the probe ran below `far_slower` of the run's speed (up to
+// `max_run_steps`), so a quiet machine pays under 1 % for the probes, and a busy one, where a
+// probe of one thread more costs about twice its steps, little more; a change of the
 // measured speed by more than `change` that another count could gain from (a rise below
 // `max`, a fall above one thread) restarts the probing at once.
 class ThreadGovernor {
@@ -43,6 +45,7 @@ class ThreadGovernor {
     long probe_steps = 150;
     long max_run_steps = 32000;
     double margin = 0.03;
+    double far_slower = 0.75;  // a probe below this share of the run's speed: stretch x4, not x2
     double change = 0.4;
   };
   explicit ThreadGovernor(int max = 1) : ThreadGovernor(max, Options{}) {}

@@ -51,6 +51,21 @@ TEST(ThreadGovernor, MovesToFewerThreadsWhenTheyAreFasterWithinAFewHundredSteps)
   EXPECT_EQ(g.switches(), 1);
 }
 
+TEST(ThreadGovernor, AProbeThatLosesByFarBacksOffFourfold) {
+  // a busy core: after the switch to one thread, each probe of two costs about twice its steps
+  // (2: 400 steps/s against 1000); the stretches grow 1000, 4000, 16000, so a 20 000-step run
+  // probes three times (the first probe and two), against five with doubling
+  ThreadGovernor far(2);
+  drive(far, 20000, [](int t) { return t == 2 ? 400.0 : 1000.0; });
+  EXPECT_EQ(far.threads(), 1);
+  EXPECT_EQ(far.probes(), 3);
+  // a probe that loses narrowly (900 against 1000) still doubles: 1000, 2000, 4000, 8000
+  ThreadGovernor near(2);
+  drive(near, 20000, [](int t) { return t == 2 ? 900.0 : 1000.0; });
+  EXPECT_EQ(near.threads(), 1);
+  EXPECT_EQ(near.probes(), 5);
+}
+
 TEST(ThreadGovernor, ReturnsToAllThreadsWhenTheLoadLeaves) {
   ThreadGovernor g(2);
   drive(g, 5000, [](int t) { return t == 2 ? 600.0 : 1000.0; });
