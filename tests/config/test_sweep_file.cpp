@@ -164,16 +164,18 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   // kappa's own g-level
   const SweepConfig kappa = load_sweep((ex / "fidelity/kappa.toml").string(), "/tmp/unused");
   const SweepConfig damping = load_sweep((ex / "fidelity/damping.toml").string(), "/tmp/unused");
-  ASSERT_EQ(kappa.members.size(), 3u);
+  ASSERT_EQ(kappa.members.size(), 5u);
   ASSERT_EQ(damping.members.size(), 3u);
-  for (std::size_t k = 0; k < 3; ++k) {
+  for (std::size_t k = 0; k < 5; ++k) {
     for (const SweepConfig* f : {&kappa, &damping}) {
+      if (k >= f->members.size()) continue;
       EXPECT_EQ(f->members[k].seed, base.members[k].seed);
       EXPECT_EQ(stage_fingerprint(f->members[k].config, Stage::Consolidate),
                 stage_fingerprint(base.members[k].config, Stage::Consolidate));
     }
     EXPECT_EQ(kappa.members[k].config.fault.kappa_as_at_g, 1.0);
     EXPECT_EQ(kappa.members[k].config.fault.g_levels, (std::vector<double>{80}));
+    if (k >= damping.members.size()) continue;
     EXPECT_EQ(damping.members[k].config.fault.local_damping, 0.2);
     EXPECT_EQ(damping.members[k].config.fault.g_levels, (std::vector<double>{1, 80}));
   }
