@@ -387,7 +387,8 @@ struct FaultPlan {
   std::string fp;                  // the stage fingerprint
   DepthStiffness law;              // Eq. 13 as calibrated: the bed's, on its way to N g
   DepthStiffness fault_law;        // while the block moves (fault_stiffness)
-  bool stiffened = false;          // fault_law is not law: the bed settles to it at N g first
+  double stiffness_scale = 1.0;    // fault_law over law; not 1: the bed settles to it at N g first
+  bool stiffened() const { return stiffness_scale != 1.0; }
   double ux = 0, uy = 0;           // the block's direction of motion
   std::vector<CapturePlan> captures;
   std::vector<double> scan_x;      // the surface scan's samples
@@ -400,7 +401,7 @@ FaultPlan plan_fault(const ExperimentConfig& c, double N) {
   pl.fp = stage_fingerprint(c, Stage::Fault);
   pl.law = depth_stiffness_from(c.contact);
   pl.fault_law = fault_stiffness(c, N);
-  pl.stiffened = pl.fault_law.kn0 != pl.law.kn0;
+  pl.stiffness_scale = fault_stiffness_scale(c, N);
   block_direction(c.fault.dip_deg, c.fault.sense, pl.ux, pl.uy);
   pl.captures = capture_plan(c.fault);
   pl.scan_x = analysis::uniform_samples(c.fault.scan_x_min_m, c.fault.scan_x_max_m, c.fault.scan_spacing_m);
@@ -426,7 +427,7 @@ void load_or_resume(const ExperimentConfig& c, const FaultPlan& pl, const StageC
                           g_label(info.g_level) + " g)");
   p.from_g = info.g_level;
   p.bed_step = w.step_count();
-  p.phase = std::fabs(info.g_level - pl.N) <= 1e-9 && !pl.stiffened ? 2 : 1;
+  p.phase = std::fabs(info.g_level - pl.N) <= 1e-9 && !pl.stiffened() ? 2 : 1;
   ContainerGeometry g = container_from(c, 1.0);
   g.sense = c.fault.sense;
   install_fault_face(w, g);
@@ -464,11 +465,11 @@ void bring_bed_to_g(const ExperimentConfig& c, const FaultPlan& pl, const StageC
     const DepthStiffness& law = last ? pl.fault_law : pl.law;
     so.stiffness = &law;
     if (w.settings().g_level != g) set_bed_g_level(w, g, law);
-    else if (last && pl.stiffened) apply_depth_stiffness(w, law);  // (again on a resume: the same)
+    else if (last && pl.stiffened()) apply_depth_stiffness(w, law);  // (again on a resume: the same)
     const std::string scaled =
-        last && pl.stiffened ? fmt::format(" with the stiffness x{:.4g} (fault.kappa_as_at_g)",
-                                           pl.fault_law.kn0 / pl.law.kn0)
-                             : std::string();
+        last && pl.stiffened() ? fmt::format(" with the stiffness x{:.4g} (fault.kappa_as_at_g)",
+                                             pl.stiffness_scale)
+                               : std::string();
     so.stage = pl.stage + ": settling at " + g_label(g) + " g" + scaled;
     if (ctx.progress) ctx.progress->begin(so.stage, w.step_count());
     const SettleResult sr = settle(w, so, ctx, save);

@@ -166,16 +166,19 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   const SweepConfig damping = load_sweep((ex / "fidelity/damping.toml").string(), "/tmp/unused");
   ASSERT_EQ(kappa.members.size(), 5u);
   ASSERT_EQ(damping.members.size(), 3u);
-  for (std::size_t k = 0; k < 5; ++k) {
-    for (const SweepConfig* f : {&kappa, &damping}) {
-      if (k >= f->members.size()) continue;
-      EXPECT_EQ(f->members[k].seed, base.members[k].seed);
-      EXPECT_EQ(stage_fingerprint(f->members[k].config, Stage::Consolidate),
-                stage_fingerprint(base.members[k].config, Stage::Consolidate));
-    }
+  // each member on the baseline's bed of its seed
+  auto shares_the_baselines_bed = [&](const SweepMember& m, std::size_t k) {
+    EXPECT_EQ(m.seed, base.members[k].seed);
+    EXPECT_EQ(stage_fingerprint(m.config, Stage::Consolidate),
+              stage_fingerprint(base.members[k].config, Stage::Consolidate));
+  };
+  for (std::size_t k = 0; k < kappa.members.size(); ++k) {
+    shares_the_baselines_bed(kappa.members[k], k);
     EXPECT_EQ(kappa.members[k].config.fault.kappa_as_at_g, 1.0);
     EXPECT_EQ(kappa.members[k].config.fault.g_levels, (std::vector<double>{80}));
-    if (k >= damping.members.size()) continue;
+  }
+  for (std::size_t k = 0; k < damping.members.size(); ++k) {
+    shares_the_baselines_bed(damping.members[k], k);
     EXPECT_EQ(damping.members[k].config.fault.local_damping, 0.2);
     EXPECT_EQ(damping.members[k].config.fault.g_levels, (std::vector<double>{1, 80}));
   }

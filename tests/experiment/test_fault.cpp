@@ -331,16 +331,35 @@ double summary_number(const std::string& dir, const char* key) {
   return v && v->is_number() ? v->number() : std::nan("");
 }
 
+// The tiny study faulted to 2 mm with no snapshots: the resume, kappa and damping tests.
+ExperimentConfig short_config(const std::string& dir) {
+  ExperimentConfig c = tiny_config(dir);
+  c.fault.throw_m = 0.002;
+  c.fault.snapshot_throws_m = {};
+  return c;
+}
+
+// A run killed after its kill_after-th checkpoint and resumed once (checked): its result, and
+// the step it was killed at.
+FaultResult killed_once_and_resumed(const ExperimentConfig& c, double g, const std::string& dir,
+                                    int kill_after, long* kill_step = nullptr) {
+  int kills = 0;
+  long step = -1;
+  const FaultResult r = run_with_kills(c, g, dir, kill_after, kills, step);
+  EXPECT_EQ(kills, 1) << kill_after;
+  EXPECT_TRUE(r.resumed) << kill_after;
+  if (kill_step) *kill_step = step;
+  return r;
+}
+
 }  // namespace
 
 TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
   for (const char* sense : {"reverse", "normal"}) {  // normal: wall 5's end slides with the block
   SCOPED_TRACE(sense);
   TempDir t(std::string("fault_resume_") + sense);
-  ExperimentConfig c = tiny_config(t.str());
+  ExperimentConfig c = short_config(t.str());
   c.fault.sense = sense;
-  c.fault.throw_m = 0.002;
-  c.fault.snapshot_throws_m = {};
   // at 4 g from the 1 g bed: the ramp 1 -> 2 -> 4 g is settled first, then the faulting
   const FaultResult ref = fault_tiny(c, 4.0, t.str() + "/ref");
   EXPECT_GT(ref.steps_settle, 0);
@@ -349,17 +368,14 @@ TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
   // kill during the ramp (1st checkpoint) and during the faulting (a late one)
   for (int kill_after : {1, 2, 12}) {
     const std::string dir = t.str() + "/k" + std::to_string(kill_after);
-    int kills = 0;
     long kill_step = -1;
-    const FaultResult r = run_with_kills(c, 4.0, dir, kill_after, kills, kill_step);
-    EXPECT_EQ(kills, 1) << kill_after;
+    const FaultResult r = killed_once_and_resumed(c, 4.0, dir, kill_after, &kill_step);
     if (kill_after == 1) {
       EXPECT_LT(kill_step, ref.start_step);  // killed while settling at 2 or 4 g
     }
     if (kill_after == 12) {
       EXPECT_GT(kill_step, ref.start_step);  // killed while faulting
     }
-    EXPECT_TRUE(r.resumed) << kill_after;
     EXPECT_EQ(r.state_hash, ref.state_hash) << kill_after;
     EXPECT_EQ(r.end_step, ref.end_step) << kill_after;
     EXPECT_EQ(r.steps_settle, ref.steps_settle) << kill_after;  // a resumed level counted whole
@@ -375,13 +391,11 @@ TEST(FaultStage, KilledAndResumedRunIsBitIdentical) {
 // fault.kappa_as_at_g (issue 15's factor 1): at the run's own g-level the scale is exactly 1
 // and the run is the default run, bit for bit; at 4 g with kappa held at its 1 g value, every
 // disk's stiffness is Eq. 13's times (4 / 1)^(1 - m), the bed settles to it before the block
-// moves (more settling steps than the plain 4 g run), the summary's kappa is the 1 g run's,
-// and a run killed while settling or faulting resumes bit-identically.
+// moves (at least as many settling steps as the plain 4 g run), the summary's kappa is the 1 g
+// run's, and a run killed while settling or faulting resumes bit-identically.
 TEST(FaultStage, KappaHeldAtAnotherGLevel) {
   TempDir t("fault_kappa");
-  ExperimentConfig c = tiny_config(t.str());
-  c.fault.throw_m = 0.002;
-  c.fault.snapshot_throws_m = {};
+  const ExperimentConfig c = short_config(t.str());
   const FaultResult ref1 = fault_tiny(c, 1.0, t.str() + "/ref1");
   const FaultResult ref4 = fault_tiny(c, 4.0, t.str() + "/ref4");
   ExperimentConfig k = c;
@@ -423,11 +437,7 @@ TEST(FaultStage, KappaHeldAtAnotherGLevel) {
 
   for (int kill_after : {1, 3, 12}) {
     const std::string dir = t.str() + "/kill" + std::to_string(kill_after);
-    int kills = 0;
-    long kill_step = -1;
-    const FaultResult rk = run_with_kills(k, 4.0, dir, kill_after, kills, kill_step);
-    EXPECT_EQ(kills, 1) << kill_after;
-    EXPECT_TRUE(rk.resumed) << kill_after;
+    const FaultResult rk = killed_once_and_resumed(k, 4.0, dir, kill_after);
     EXPECT_EQ(rk.state_hash, r.state_hash) << kill_after;
     EXPECT_EQ(rk.steps_settle, r.steps_settle) << kill_after;
   }
@@ -437,9 +447,7 @@ TEST(FaultStage, KappaHeldAtAnotherGLevel) {
 // saved initial state too), the bed's contact.local_damping otherwise.
 TEST(FaultStage, LocalDampingOfTheFaultRun) {
   TempDir t("fault_damping");
-  ExperimentConfig c = tiny_config(t.str());
-  c.fault.throw_m = 0.002;
-  c.fault.snapshot_throws_m = {};
+  const ExperimentConfig c = short_config(t.str());
   const FaultResult ref = fault_tiny(c, 1.0, t.str() + "/ref");
   const World w_ref = load_specimen(t.str() + "/ref/specimen.scarp");
   for (double a : w_ref.damping()) ASSERT_EQ(a, c.contact.local_damping);
