@@ -110,6 +110,10 @@ struct FaultConfig {               // [fault]  (MODEL.md sections 2, 3, 8)
   // g_ref (issue 15's factor 1: kappa held at the 1 g value, with kappa_as_at_g = 1); the bed
   // is settled at the scaled stiffness before the block moves.
   double kappa_as_at_g = 0.0;
+  // Disk-wall friction of every wall (base, end walls, the block's fault face) while the block
+  // moves; -1 = the bed's (contact.wall_friction).  Issue 15's factor 2: a frictional
+  // container on the baseline's beds.
+  double wall_friction = -1.0;
 };
 
 struct BiaxialConfig {             // [biaxial]  (scarp biaxial: the material's strength)

@@ -135,6 +135,7 @@ void for_each_field(C& c, V&& v) {
   v("fault", "max_inertial_number", f.max_inertial_number, Rule{.lo = 0, .hi = 1, .lo_open = true});
   v("fault", "local_damping", f.local_damping, Rule{.lo = -1, .hi = 1, .hi_open = true});
   v("fault", "kappa_as_at_g", f.kappa_as_at_g, Rule{.lo = 0, .unit = "g"});
+  v("fault", "wall_friction", f.wall_friction, Rule{.lo = -1});
 
   auto& bx = c.biaxial;
   v("biaxial", "width_disks", bx.width_disks, at_least(5));
@@ -617,6 +618,10 @@ void check_consistency(const ExperimentConfig& c, Ctx& ctx) {
     ctx.combo({"fault.local_damping"},
               "'fault.local_damping' = " + num(f.local_damping) +
                   " must be -1 (the bed's contact.local_damping) or in [0, 1)");
+  if (f.wall_friction != -1.0 && f.wall_friction < 0)
+    ctx.combo({"fault.wall_friction"},
+              "'fault.wall_friction' = " + num(f.wall_friction) +
+                  " must be -1 (the bed's contact.wall_friction) or >= 0");
   if (f.kappa_as_at_g != 0.0 && f.kappa_as_at_g < 1)
     ctx.combo({"fault.kappa_as_at_g"},
               "'fault.kappa_as_at_g' = " + num(f.kappa_as_at_g) +
@@ -867,7 +872,8 @@ bool added_key_at_default(const ExperimentConfig& c, std::string_view table, std
   }
   if (table == "fault")
     return (key == "local_damping" && c.fault.local_damping == -1.0) ||
-           (key == "kappa_as_at_g" && c.fault.kappa_as_at_g == 0.0);
+           (key == "kappa_as_at_g" && c.fault.kappa_as_at_g == 0.0) ||
+           (key == "wall_friction" && c.fault.wall_friction == -1.0);
   if (table != "contact") return false;
   return (key == "rolling_friction" && c.contact.rolling_friction == 0.0) ||
          (key == "wall_rolling_friction" && c.contact.wall_rolling_friction == 0.0);

@@ -151,6 +151,10 @@ DepthStiffness fault_stiffness(const ExperimentConfig& c, double N) {
 double fault_damping(const ExperimentConfig& c) {
   return c.fault.local_damping >= 0 ? c.fault.local_damping : c.contact.local_damping;
 }
+// The friction of every wall while the block moves.
+double fault_wall_friction(const ExperimentConfig& c) {
+  return c.fault.wall_friction >= 0 ? c.fault.wall_friction : c.contact.wall_friction;
+}
 
 // The stage's progress, saved in the checkpoint in front of the World state.
 struct FaultProgress {
@@ -310,6 +314,7 @@ void write_fault_summary(const ExperimentConfig& c, const FaultResult& r) {
           analysis::dimensionless_stiffness(law::series(kn_ball, kn_ball), r.speed.mean_stress_Pa));
     j.set("stiffness_scale", fault_stiffness_scale(c, r.g_level));
     j.set("local_damping", fault_damping(c));
+    j.set("wall_friction", fault_wall_friction(c));
   }
   j.set("disks", r.disks);
   j.set("steps_settle", r.steps_settle);
@@ -489,6 +494,8 @@ void start_faulting(const ExperimentConfig& c, const FaultPlan& pl, const StageC
     set_bed_g_level(w, pl.N, pl.fault_law);
   if (c.fault.local_damping >= 0)
     for (std::size_t i = 0; i < w.size(); ++i) w.set_ball_damping(i, c.fault.local_damping);
+  if (c.fault.wall_friction >= 0)  // the fault face and the bed's walls alike
+    for (std::size_t k = 0; k < w.walls().size(); ++k) w.set_wall_friction(k, c.fault.wall_friction);
   save_specimen(ctx.dir + "/" + layout::kInitialSpecimen, w,
                 fault_specimen_info(c, pl.stage + "-initial", pl.fp, pl.N, w));
   write_markers(ctx.dir + "/" + layout::markers_name(0.0), w, w);

@@ -216,6 +216,11 @@ TEST(ExperimentToml, FaultDampingAndKappaScale) {
             "exp.toml:2:17: 'fault.kappa_as_at_g' = 0.5 g must be 0 (Eq. 13 as calibrated) or a "
             "g-level >= 1");
   EXPECT_NE(error_of("[fault]\nkappa_as_at_g = -1\n").find("must be >= 0 g"), std::string::npos);
+  EXPECT_EQ(error_of("[fault]\nwall_friction = -0.5\n"),
+            "exp.toml:2:17: 'fault.wall_friction' = -0.5 must be -1 (the bed's "
+            "contact.wall_friction) or >= 0");
+  EXPECT_NE(error_of("[fault]\nwall_friction = -2\n").find("'fault.wall_friction' = -2 is out of range"),
+            std::string::npos);
   const ExperimentConfig c =
       parse_experiment("[fault]\nlocal_damping = 0\nkappa_as_at_g = 1\n", "exp.toml");
   EXPECT_EQ(c.fault.local_damping, 0.0);
@@ -556,6 +561,8 @@ TEST(ExperimentToml, StageFingerprintsCoverWhatEachStageDependsOn) {
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.local_damping = 0.2; }), "0011");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.kappa_as_at_g = 1; }), "0011");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.local_damping = -1; }), "0000");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.wall_friction = 0.73; }), "0011");
+  EXPECT_EQ(changed([](ExperimentConfig& c) { c.fault.wall_friction = -1; }), "0000");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.threads = 7; }), "0000");
   EXPECT_EQ(changed([](ExperimentConfig& c) { c.output.dir = "elsewhere"; }), "0000");
 }

@@ -182,6 +182,21 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
     EXPECT_EQ(damping.members[k].config.fault.local_damping, 0.2);
     EXPECT_EQ(damping.members[k].config.fault.g_levels, (std::vector<double>{1, 80}));
   }
+  // factor 2 (the container's friction) too; factor 3 (the deposition) needs beds of its own
+  const SweepConfig walls = load_sweep((ex / "fidelity/walls.toml").string(), "/tmp/unused");
+  const SweepConfig deposition = load_sweep((ex / "fidelity/deposition.toml").string(), "/tmp/unused");
+  ASSERT_EQ(walls.members.size(), 3u);
+  ASSERT_EQ(deposition.members.size(), 3u);
+  for (std::size_t k = 0; k < walls.members.size(); ++k) {
+    shares_the_baselines_bed(walls.members[k], k);
+    EXPECT_EQ(walls.members[k].config.fault.wall_friction, 0.73);
+    EXPECT_EQ(walls.members[k].config.fault.g_levels, (std::vector<double>{1, 80}));
+    const ExperimentConfig& d = deposition.members[k].config;
+    EXPECT_EQ(deposition.members[k].seed, base.members[k].seed);
+    EXPECT_EQ(d.specimen.deposition_friction, 0.73);
+    EXPECT_EQ(d.contact.friction, full.contact.friction);  // restored after trimming
+    EXPECT_NE(stage_fingerprint(d, Stage::Generate), stage_fingerprint(base.members[k].config, Stage::Generate));
+  }
   const SweepConfig dip = load_sweep((ex / "sweep-dip.toml").string(), "/tmp/unused");
   ASSERT_EQ(dip.members.size(), 9u);
   ASSERT_EQ(dip.groups.size(), 3u);

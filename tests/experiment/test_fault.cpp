@@ -464,6 +464,33 @@ TEST(FaultStage, LocalDampingOfTheFaultRun) {
             c.contact.local_damping);
 }
 
+// fault.wall_friction: every wall (the bed's base and end walls, the block's fault face) has it
+// from the start of the block's motion (the saved initial state too), the bed's otherwise.
+TEST(FaultStage, WallFrictionOfTheFaultRun) {
+  TempDir t("fault_wall_friction");
+  const ExperimentConfig c = short_config(t.str());
+  ASSERT_EQ(c.contact.wall_friction, 0.0);
+  const FaultResult ref = fault_tiny(c, 1.0, t.str() + "/ref");
+  const World w_ref = load_specimen(t.str() + "/ref/specimen.scarp");
+  ASSERT_GE(w_ref.walls().size(), 5u);
+  for (const Wall& wl : w_ref.walls()) ASSERT_EQ(wl.mu, 0.0) << wl.label;
+  ExperimentConfig d = c;
+  d.fault.wall_friction = 0.5;
+  const FaultResult r = fault_tiny(d, 1.0, t.str() + "/rough");
+  EXPECT_NE(r.state_hash, ref.state_hash);  // the disks on the base and the end walls grip
+  for (const char* f : {"/rough/specimen.scarp", "/rough/initial.scarp"}) {
+    const World w = load_specimen(t.str() + f);
+    bool face = false;
+    for (const Wall& wl : w.walls()) {
+      ASSERT_EQ(wl.mu, 0.5) << f << " " << wl.label;
+      face = face || wl.label == kFaultFaceLabel;
+    }
+    EXPECT_TRUE(face) << f;
+  }
+  EXPECT_EQ(summary_number(t.str() + "/rough", "wall_friction"), 0.5);
+  EXPECT_EQ(summary_number(t.str() + "/ref", "wall_friction"), 0.0);
+}
+
 // A bed generated for another dip (its wall 5 along 60 degrees) faulted at 75 degrees: the
 // fault stage installs the skirt of the run's own dip and length, so no gap opens at the tip.
 TEST(FaultStage, ABedOfAnotherDipGetsTheRunsFaultFace) {
