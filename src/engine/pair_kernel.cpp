@@ -155,6 +155,34 @@ void accumulate_owned_scalar(const Owned& o, const PairList& p, const unsigned* 
     owned_scalar<false>(o, p, list, k0, count, fs_j, mr_j, h);
 }
 
+void pair_stiffness_scalar(const Hot* hot, const int* pi, const int* pj, const unsigned* list,
+                           std::size_t k0, std::size_t count, double* kn, double* ks, double* kr) {
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::size_t k = list ? list[q] : k0 + q;
+    const Hot &a = hot[pi[k]], &b = hot[pj[k]];
+    const double dx = b.x - a.x, dy = b.y - a.y, rs = a.r + b.r;
+    const bool touch = !(dx * dx + dy * dy >= rs * rs);
+    const double s = law::series(a.ks, b.ks);
+    kn[q] = touch ? law::series(a.kn, b.kn) : 0.0;
+    ks[q] = touch ? s : 0.0;
+    if (kr) kr[q] = touch ? law::rolling_stiffness(s, law::effective_radius(a.r, b.r)) : 0.0;
+  }
+}
+
+double min_step_squared_scalar(const BallSteps& b, std::size_t b0, std::size_t b1) {
+  double q_min = INFINITY;
+  for (std::size_t i = b0; i < b1; ++i) {
+    if (b.inv_m[i] == 0.0) continue;
+    const bool none = b.kt[i] == 0.0;
+    const double kt = none ? b.kn[i] : b.kt[i], kr = none ? b.ks[i] : b.kr[i];
+    // the rotational stiffness: the shear springs' at the lever arm r, plus the rolling springs'
+    const double k_rot = b.km ? kr * b.r[i] * b.r[i] + b.km[i] : kr * b.r[i] * b.r[i];
+    q_min = std::min(q_min, std::min(law::critical_step_squared(b.m[i], kt),
+                                     law::critical_step_squared(1.0 / b.inv_i[i], k_rot)));
+  }
+  return q_min;
+}
+
 #if defined(__x86_64__)
 namespace {
 
@@ -318,7 +346,72 @@ __attribute__((target("avx2"))) void owned_avx2(const Owned& o, const PairList& 
                        fs_j ? fs_j + q : nullptr, Roll && mr_j ? mr_j + q : nullptr, h);
 }
 
+// law::series, four at a time: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
+__attribute__((target("avx2"))) inline __m256d series4(__m256d a, __m256d b) {
+  const __m256d s = _mm256_add_pd(a, b);
+  return _mm256_and_pd(_mm256_cmp_pd(s, _mm256_setzero_pd(), _CMP_GT_OQ),
+                       _mm256_div_pd(_mm256_mul_pd(a, b), s));
+}
+
+// law::critical_step_squared, four at a time: k > 0 ? m / k : infinity
+__attribute__((target("avx2"))) inline __m256d step_squared4(__m256d m, __m256d k) {
+  return _mm256_blendv_pd(_mm256_set1_pd(INFINITY), _mm256_div_pd(m, k),
+                          _mm256_cmp_pd(k, _mm256_setzero_pd(), _CMP_GT_OQ));
+}
+
 }  // namespace
+
+__attribute__((target("avx2"))) double min_step_squared_avx2(const BallSteps& b, std::size_t b0,
+                                                             std::size_t b1) {
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), inf = _mm256_set1_pd(INFINITY);
+  __m256d qv = inf;
+  std::size_t i = b0;
+  for (; i + 4 <= b1; i += 4) {
+    const __m256d kt0 = _mm256_loadu_pd(b.kt + i);
+    const __m256d none = _mm256_cmp_pd(kt0, zero, _CMP_EQ_OQ);
+    const __m256d kt = _mm256_blendv_pd(kt0, _mm256_loadu_pd(b.kn + i), none);
+    const __m256d kr = _mm256_blendv_pd(_mm256_loadu_pd(b.kr + i), _mm256_loadu_pd(b.ks + i), none);
+    const __m256d r = _mm256_loadu_pd(b.r + i);
+    __m256d k_rot = _mm256_mul_pd(_mm256_mul_pd(kr, r), r);
+    if (b.km) k_rot = _mm256_add_pd(k_rot, _mm256_loadu_pd(b.km + i));
+    const __m256d moment = _mm256_div_pd(one, _mm256_loadu_pd(b.inv_i + i));
+    const __m256d q = _mm256_min_pd(step_squared4(_mm256_loadu_pd(b.m + i), kt), step_squared4(moment, k_rot));
+    const __m256d fixed = _mm256_cmp_pd(_mm256_loadu_pd(b.inv_m + i), zero, _CMP_EQ_OQ);
+    qv = _mm256_min_pd(qv, _mm256_blendv_pd(q, inf, fixed));
+  }
+  alignas(32) double l[4];
+  _mm256_store_pd(l, qv);
+  const double tail = min_step_squared_scalar(b, i, b1);
+  return std::min({l[0], l[1], l[2], l[3], tail});
+}
+
+__attribute__((target("avx2"))) void pair_stiffness_avx2(const Hot* hot, const int* pi,
+                                                         const int* pj, const unsigned* list,
+                                                         std::size_t k0, std::size_t count,
+                                                         double* kn, double* ks, double* kr) {
+  std::size_t q = 0;
+  for (; q + 4 <= count; q += 4) {
+    std::size_t k[4];
+    for (std::size_t l = 0; l < 4; ++l) k[l] = list ? list[q + l] : k0 + q + l;
+    const Lanes a = load4(hot + pi[k[0]], hot + pi[k[1]], hot + pi[k[2]], hot + pi[k[3]]);
+    const Lanes b = load4(hot + pj[k[0]], hot + pj[k[1]], hot + pj[k[2]], hot + pj[k[3]]);
+    const __m256d dx = _mm256_sub_pd(b.x, a.x), dy = _mm256_sub_pd(b.y, a.y);
+    const __m256d rs = _mm256_add_pd(a.r, b.r);
+    const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+    // !(d2 >= rs²): not-greater-or-equal, unordered true
+    const __m256d touch = _mm256_cmp_pd(d2, _mm256_mul_pd(rs, rs), _CMP_NGE_UQ);
+    const __m256d s = series4(a.ks, b.ks);
+    _mm256_storeu_pd(kn + q, _mm256_and_pd(touch, series4(a.kn, b.kn)));
+    _mm256_storeu_pd(ks + q, _mm256_and_pd(touch, s));
+    if (kr) {
+      const __m256d rb = series4(a.r, b.r);
+      _mm256_storeu_pd(kr + q, _mm256_and_pd(touch, _mm256_mul_pd(s, _mm256_mul_pd(rb, rb))));
+    }
+  }
+  if (q < count)
+    pair_stiffness_scalar(hot, pi, pj, list ? list + q : nullptr, k0 + q, count - q, kn + q, ks + q,
+                          kr ? kr + q : nullptr);
+}
 
 void accumulate_pairs_avx2(const Hot* hot, Acc* acc, const PairList& p, std::size_t k0,
                            std::size_t k1, double h) {
@@ -352,6 +445,13 @@ void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* li
                            std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
                            double h) {
   accumulate_owned_scalar(o, p, list, k0, count, fs_j, mr_j, h);
+}
+void pair_stiffness_avx2(const Hot* hot, const int* pi, const int* pj, const unsigned* list,
+                         std::size_t k0, std::size_t count, double* kn, double* ks, double* kr) {
+  pair_stiffness_scalar(hot, pi, pj, list, k0, count, kn, ks, kr);
+}
+double min_step_squared_avx2(const BallSteps& b, std::size_t b0, std::size_t b1) {
+  return min_step_squared_scalar(b, b0, b1);
 }
 Kind best_kind() { return Kind::scalar; }
 #endif

@@ -71,6 +71,34 @@ void accumulate_owned_avx2(const Owned& o, const PairList& p, const unsigned* li
                            std::size_t k0, std::size_t count, double* fs_j, double* mr_j,
                            double h);
 
+// The automatic time step's part of the pairs (world.cpp, lane_dt_min): for pairs of p in
+// order (list[q] for q < count, or k0 + q when list is null), the contact's normal and shear
+// stiffness, the two balls' in series (law::series), when their centres are closer than the
+// sum of their radii (distance² < (r_i + r_j)², a NaN counting as touching), and 0 otherwise;
+// with kr non-null also the rolling stiffness ks R̄² (law::rolling_stiffness, law::
+// effective_radius), 0 when not touching.  Branch-free, so an unpredictable touching test
+// costs nothing; the AVX2 version computes the same IEEE operations four pairs at a time, bit
+// for bit.  Adding a 0 for a pair that does not touch leaves a non-negative sum unchanged, so
+// the caller's per-ball sums equal those that skip it.
+void pair_stiffness_scalar(const Hot* hot, const int* pi, const int* pj, const unsigned* list,
+                           std::size_t k0, std::size_t count, double* kn, double* ks, double* kr);
+void pair_stiffness_avx2(const Hot* hot, const int* pi, const int* pj, const unsigned* list,
+                         std::size_t k0, std::size_t count, double* kn, double* ks, double* kr);
+
+// The automatic time step's part of the balls (lane_dt_min): the smallest squared critical
+// step over the balls [b0, b1) that move (inv_m != 0), min(m / kt, I / k_rot) with I = 1 /
+// inv_i and k_rot = kr r r (+ km with rolling resistance), law::critical_step_squared; kt, kr
+// are the ball's summed contact stiffnesses, its own kn, ks where kt is 0 (it touches nothing).
+// Infinity when no ball moves.  min is exact, so the AVX2 version's order of comparison gives
+// the same minimum bit for bit (of finite or infinite values: a NaN state is the guards').
+struct BallSteps {
+  const double *m, *inv_m, *inv_i, *r, *kn, *ks;
+  const double *kt, *kr;
+  const double* km = nullptr;  // rolling stiffness sums; null without rolling resistance
+};
+double min_step_squared_scalar(const BallSteps& b, std::size_t b0, std::size_t b1);
+double min_step_squared_avx2(const BallSteps& b, std::size_t b0, std::size_t b1);
+
 enum class Kind { scalar, avx2 };
 Kind best_kind();            // AVX2 if the CPU has it and SCARP_KERNEL != "scalar"
 const char* name(Kind k);

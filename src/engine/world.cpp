@@ -749,49 +749,55 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
   if (rolling_)
     for (std::size_t i = ln.b0; i < ln.b1; ++i) KM[i] = 0.0;
   const bool roll_pairs = mu_r_ > 0.0;
-  // (from the hot records: the same values as the flat arrays, one cache line per ball)
-  const kernel::Hot* __restrict HOT = hot_.data();
-  auto touching = [&](std::size_t i, std::size_t j) {
-    const kernel::Hot &a = HOT[i], &b = HOT[j];
-    const double dx = b.x - a.x, dy = b.y - a.y, rs = a.r + b.r;
-    if (dx * dx + dy * dy >= rs * rs) return;
-    const double kn = law::series(a.kn, b.kn), ks = law::series(a.ks, b.ks);
-    if (i >= ln.b0 && i < ln.b1) KT[i] += kn, KR[i] += ks;
-    if (j >= ln.b0 && j < ln.b1) KT[j] += kn, KR[j] += ks;
-    if (roll_pairs) {
-      const double kr = law::rolling_stiffness(ks, law::effective_radius(a.r, b.r));
-      if (i >= ln.b0 && i < ln.b1) KM[i] += kr;
-      if (j >= ln.b0 && j < ln.b1) KM[j] += kr;
+  const bool avx2 = kind_ == kernel::Kind::avx2;
+  // The pairs' stiffnesses (0 where they do not touch) a chunk at a time, from the hot records
+  // (the same values as the flat arrays), then added to the lane's balls in pair order.
+  constexpr std::size_t kChunk = 256;
+  double kn[kChunk], ks[kChunk], kr[kChunk];
+  auto add = [&](const int* I, const int* J, const unsigned* list, std::size_t k0, std::size_t count) {
+    for (std::size_t c = 0; c < count; c += kChunk) {
+      const std::size_t n = std::min(kChunk, count - c);
+      const unsigned* l = list ? list + c : nullptr;
+      (avx2 ? kernel::pair_stiffness_avx2 : kernel::pair_stiffness_scalar)(
+          hot_.data(), I, J, l, k0 + c, n, kn, ks, roll_pairs ? kr : nullptr);
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t k = l ? l[q] : k0 + c + q;
+        const auto i = static_cast<std::size_t>(I[k]), j = static_cast<std::size_t>(J[k]);
+        if (i >= ln.b0 && i < ln.b1) {
+          KT[i] += kn[q], KR[i] += ks[q];
+          if (roll_pairs) KM[i] += kr[q];
+        }
+        if (j >= ln.b0 && j < ln.b1) {
+          KT[j] += kn[q], KR[j] += ks[q];
+          if (roll_pairs) KM[j] += kr[q];
+        }
+      }
     }
   };
   // the canonical order: internal pairs by index (lower lanes' rows first), then cross pairs
-  for (const std::uint32_t k : ln.in) touching(pi_[k], pj_[k]);
-  for (std::size_t k = prow_[ln.b0]; k < prow_[ln.b1]; ++k) touching(pi_[k], pj_[k]);
-  for (const std::uint32_t k : ln.cross) touching(ci_[k], cj_[k]);
+  add(pi_.data(), pj_.data(), ln.in.data(), 0, ln.in.size());
+  add(pi_.data(), pj_.data(), nullptr, prow_[ln.b0], prow_[ln.b1] - prow_[ln.b0]);
+  add(ci_.data(), cj_.data(), ln.cross.data(), 0, ln.cross.size());
+  // the walls a ball touches, after its pairs
+  for (std::size_t i = ln.b0; i < ln.b1; ++i) {
+    const std::size_t nw = wrow_[i + 1] - wrow_[i];
+    if (nw == 0 || inv_m_[i] == 0.0) continue;
+    const WallScratch ws(walls, wwall_.data() + wrow_[i], nw, x_[i], y_[i], r_[i]);
+    for (std::size_t q = 0; q < nw; ++q) {
+      if (!ws.live[q] || !(ws.g[q].d2 < r_[i] * r_[i])) continue;
+      const Wall& wl = walls[wwall_[wrow_[i] + q]];
+      KT[i] += law::series(kn_[i], wl.kn);
+      KR[i] += law::series(ks_[i], wl.ks);
+      if (wl.mu_r > 0.0) KM[i] += law::rolling_stiffness(law::series(ks_[i], wl.ks), r_[i]);
+    }
+  }
   // the smallest squared step (a square root is monotonic and correctly rounded, so the square
   // root of the minimum is the minimum of law::critical_step, bit for bit)
-  double q_min = std::numeric_limits<double>::infinity();
-  for (std::size_t i = ln.b0; i < ln.b1; ++i) {
-    if (inv_m_[i] == 0.0) continue;
-    if (const std::size_t nw = wrow_[i + 1] - wrow_[i]; nw > 0) {
-      const WallScratch ws(walls, wwall_.data() + wrow_[i], nw, x_[i], y_[i], r_[i]);
-      for (std::size_t q = 0; q < nw; ++q) {
-        if (!ws.live[q] || !(ws.g[q].d2 < r_[i] * r_[i])) continue;
-        const Wall& wl = walls[wwall_[wrow_[i] + q]];
-        KT[i] += law::series(kn_[i], wl.kn);
-        KR[i] += law::series(ks_[i], wl.ks);
-        if (wl.mu_r > 0.0) KM[i] += law::rolling_stiffness(law::series(ks_[i], wl.ks), r_[i]);
-      }
-    }
-    if (KT[i] == 0.0) {
-      KT[i] = kn_[i];
-      KR[i] = ks_[i];
-    }
-    // the rotational stiffness: the shear springs' at the lever arm r, plus the rolling springs'
-    const double k_rot = rolling_ ? KR[i] * r_[i] * r_[i] + KM[i] : KR[i] * r_[i] * r_[i];
-    q_min = std::min(q_min, std::min(law::critical_step_squared(m_[i], KT[i]),
-                                     law::critical_step_squared(1.0 / inv_i_[i], k_rot)));
-  }
+  const kernel::BallSteps b{.m = m_.data(), .inv_m = inv_m_.data(), .inv_i = inv_i_.data(),
+                            .r = r_.data(), .kn = kn_.data(), .ks = ks_.data(), .kt = KT, .kr = KR,
+                            .km = rolling_ ? KM : nullptr};
+  const double q_min = avx2 ? kernel::min_step_squared_avx2(b, ln.b0, ln.b1)
+                            : kernel::min_step_squared_scalar(b, ln.b0, ln.b1);
   return std::sqrt(q_min);  // = min over balls of law::critical_step
 }
 

@@ -752,6 +752,7 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
   for (std::size_t k = p.next_level; k < cc.g_levels.size(); ++k) {
     const double g = cc.g_levels[k];
     if (!p.started) {
+      const Profile::Scope timed(ctx.profile, "level start (g, Eq. 13)");
       start_level(w, g, r, so, cc, p);
       level_t0 = wall_seconds();
     }
@@ -772,9 +773,15 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     so.rest = nullptr;
     p.rest_last = rest.last;
 
-    LevelMeasure m = measure_level(c, r, pl, w, g, p, sr, rest.change);
+    LevelMeasure m = [&] {
+      const Profile::Scope timed(ctx.profile, "level measurements (surface, stresses)");
+      return measure_level(c, r, pl, w, g, p, sr, rest.change);
+    }();
     m.L.seconds = wall_seconds() - level_t0;
-    write_level_outputs(c, o, ctx, pl, w, m, k + 1 == cc.g_levels.size(), p.rest_window_steps);
+    {
+      const Profile::Scope timed(ctx.profile, "level files (bed, stress profile)");
+      write_level_outputs(c, o, ctx, pl, w, m, k + 1 == cc.g_levels.size(), p.rest_window_steps);
+    }
     p.records.push_back(m.L);
     p.profiles.push_back(std::move(m.profile));
     p.next_level = k + 1;
@@ -783,7 +790,10 @@ ConsolidateResult run_consolidate(const ExperimentConfig& c, const StageContext&
     save_now(true);
   }
   finish_result(r, p, o, w);
-  write_run_outputs(c, o, ctx, pl, r, w);
+  {
+    const Profile::Scope timed(ctx.profile, "outputs (files, figures)");
+    write_run_outputs(c, o, ctx, pl, r, w);
+  }
   r.seconds = wall_seconds() - t0;
   write_summary(ctx.dir + "/summary.json", c, r, pl.specimen_path, pl.K0_eq8);
   // the experiment's own consolidation (not a calibration point, a column or another bed)
