@@ -185,6 +185,8 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   // factor 2 (the container's friction) too; factor 3 (the deposition) needs beds of its own
   const SweepConfig walls = load_sweep((ex / "fidelity/walls.toml").string(), "/tmp/unused");
   const SweepConfig deposition = load_sweep((ex / "fidelity/deposition.toml").string(), "/tmp/unused");
+  const SweepConfig footwall = load_sweep((ex / "fidelity/footwall.toml").string(), "/tmp/unused");
+  ASSERT_EQ(footwall.members.size(), 3u);
   ASSERT_EQ(walls.members.size(), 3u);
   ASSERT_EQ(deposition.members.size(), 3u);
   for (std::size_t k = 0; k < walls.members.size(); ++k) {
@@ -196,6 +198,14 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
     EXPECT_EQ(d.specimen.deposition_friction, 0.73);
     EXPECT_EQ(d.contact.friction, full.contact.friction);  // restored after trimming
     EXPECT_NE(stage_fingerprint(d, Stage::Generate), stage_fingerprint(base.members[k].config, Stage::Generate));
+    // the longer footwall: the pour widened with the box, the same disks per metre
+    const SpecimenConfig& fw = footwall.members[k].config.specimen;
+    const SpecimenConfig& bs = base.members[k].config.specimen;
+    EXPECT_EQ(footwall.members[k].seed, base.members[k].seed);
+    EXPECT_EQ(fw.box_right_m, 1.05);
+    EXPECT_NEAR(fw.disks_per_layer / (fw.box_right_m - fw.box_left_m),
+                bs.disks_per_layer / (bs.box_right_m - bs.box_left_m), 0.5);
+    EXPECT_EQ(footwall.members[k].config.fault.scan_x_max_m, full.fault.scan_x_max_m);
   }
   const SweepConfig dip = load_sweep((ex / "sweep-dip.toml").string(), "/tmp/unused");
   ASSERT_EQ(dip.members.size(), 9u);
