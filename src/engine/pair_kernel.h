@@ -90,7 +90,8 @@ void pair_stiffness_avx2(const Hot* hot, const int* pi, const int* pj, const uns
 // inv_i and k_rot = kr r r (+ km with rolling resistance), law::critical_step_squared; kt, kr
 // are the ball's summed contact stiffnesses, its own kn, ks where kt is 0 (it touches nothing).
 // Infinity when no ball moves.  min is exact, so the AVX2 version's order of comparison gives
-// the same minimum bit for bit (of finite or infinite values: a NaN state is the guards').
+// the same minimum bit for bit for every state without NaN (masses > 0, stiffnesses >= 0 and
+// finite give no NaN step); on a NaN the two may pick differently, and the guards stop the run.
 struct BallSteps {
   const double *m, *inv_m, *inv_i, *r, *kn, *ks;
   const double *kt, *kr;

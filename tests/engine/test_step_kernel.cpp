@@ -23,6 +23,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 }  // namespace
 
 TEST(StepKernel, PairStiffnessOfTouchingPairsOnly) {
+  if (kernel::best_kind() != kernel::Kind::avx2) GTEST_SKIP() << "no AVX2 on this CPU (or SCARP_KERNEL=scalar)";
   // 0-1 overlap, 1-2 touch at exactly r1 + r2 (not touching: distance² >= (r1 + r2)²), 0-2 apart
   const std::vector<Hot> hot = {ball(0, 0, 1.0, 2e6, 1e6), ball(1.5, 0, 1.0, 6e6, 3e6),
                                 ball(3.5, 0, 1.0, 4e6, 2e6)};
@@ -43,6 +44,7 @@ TEST(StepKernel, PairStiffnessOfTouchingPairsOnly) {
 }
 
 TEST(StepKernel, Avx2MatchesScalarBitForBit) {
+  if (kernel::best_kind() != kernel::Kind::avx2) GTEST_SKIP() << "no AVX2 on this CPU (or SCARP_KERNEL=scalar)";
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const std::size_t n = 403;
@@ -80,8 +82,10 @@ TEST(StepKernel, Avx2MatchesScalarBitForBit) {
     inv_i[i] = 2.0 / (mass[i] * r[i] * r[i]);
     kt[i] = i % 7 == 0 ? 0.0 : 1e7 * u(rng), kr[i] = kt[i] / 3, km[i] = 1e-2 * u(rng);
   }
-  kt[1] = 1e12, kr[1] = 0.0;  // this ball's translational step is the smallest by far
+  // the rotational step (m / (2 kr) here) wins for about half the balls: kr from kt / 20 to 5 kt
+  for (std::size_t i = 0; i < n; ++i) kr[i] = kt[i] * std::pow(10.0, 2.0 * u(rng) - 1.3);
   const double* const kms[] = {nullptr, km.data()};
+  long rotational = 0;
   for (const double* kmp : kms) {
     const kernel::BallSteps bs{mass.data(), inv_m.data(), inv_i.data(), r.data(), kn.data(),
                                ks.data(),   kt.data(),    kr.data(),    kmp};
@@ -90,9 +94,27 @@ TEST(StepKernel, Avx2MatchesScalarBitForBit) {
         ASSERT_TRUE(same_bits(kernel::min_step_squared_scalar(bs, b0, b1),
                               kernel::min_step_squared_avx2(bs, b0, b1)))
             << b0 << " " << b1;
-    EXPECT_EQ(kernel::min_step_squared_scalar(bs, 0, n), law::critical_step_squared(mass[1], kt[1]));
+    // every 4-wide block and every 8-wide window alone: each ball's own step goes through the
+    // vector path (the fallback to kn, ks, the fixed-ball mask, k_rot with and without km)
+    for (std::size_t i = 0; i + 8 <= n; ++i) {
+      ASSERT_TRUE(same_bits(kernel::min_step_squared_scalar(bs, i, i + 4),
+                            kernel::min_step_squared_avx2(bs, i, i + 4))) << i;
+      ASSERT_TRUE(same_bits(kernel::min_step_squared_scalar(bs, i, i + 8),
+                            kernel::min_step_squared_avx2(bs, i, i + 8))) << i;
+      const bool none = kt[i] == 0.0;
+      const double k_rot = (none ? ks[i] : kr[i]) * r[i] * r[i] + (kmp ? km[i] : 0.0);
+      rotational += inv_m[i] != 0.0 && law::critical_step_squared(1.0 / inv_i[i], k_rot) <
+                                           law::critical_step_squared(mass[i], none ? kn[i] : kt[i]);
+    }
     EXPECT_EQ(kernel::min_step_squared_avx2(bs, 5, 5), INFINITY);  // no ball
   }
+  EXPECT_GT(rotational, 100);  // both parts of the step win often
+  EXPECT_LT(rotational, 2 * long(n) - 100);
+  kt[1] = 1e12, kr[1] = 0.0;  // this ball's translational step is now the smallest by far (no rotation)
+  const kernel::BallSteps bs{mass.data(), inv_m.data(), inv_i.data(), r.data(), kn.data(),
+                             ks.data(),   kt.data(),    kr.data(),    nullptr};
+  EXPECT_EQ(kernel::min_step_squared_scalar(bs, 0, n), law::critical_step_squared(mass[1], kt[1]));
+  EXPECT_EQ(kernel::min_step_squared_avx2(bs, 0, n), law::critical_step_squared(mass[1], kt[1]));
   // a ball that touches nothing takes its own kn, ks: m / kn
   const double m1 = 2.0, inv1 = 0.5, ii = 1.0, r1 = 1.0, kn1 = 8.0, ks1 = 1.0, zero = 0.0;
   const kernel::BallSteps one{&m1, &inv1, &ii, &r1, &kn1, &ks1, &zero, &zero, nullptr};

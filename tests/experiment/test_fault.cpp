@@ -489,6 +489,8 @@ TEST(FaultStage, WallFrictionOfTheFaultRun) {
   }
   EXPECT_EQ(summary_number(t.str() + "/rough", "wall_friction"), 0.5);
   EXPECT_EQ(summary_number(t.str() + "/ref", "wall_friction"), 0.0);
+  // killed while faulting and resumed: the walls keep the friction (saved with the world)
+  EXPECT_EQ(killed_once_and_resumed(d, 1.0, t.str() + "/rough-killed", 2).state_hash, r.state_hash);
 }
 
 // A bed generated for another dip (its wall 5 along 60 degrees) faulted at 75 degrees: the
