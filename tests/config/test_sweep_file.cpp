@@ -188,7 +188,7 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   const SweepConfig footwall = load_sweep((ex / "fidelity/footwall.toml").string(), "/tmp/unused");
   ASSERT_EQ(footwall.members.size(), 3u);
   ASSERT_EQ(walls.members.size(), 3u);
-  ASSERT_EQ(deposition.members.size(), 3u);
+  ASSERT_EQ(deposition.members.size(), 5u);
   for (std::size_t k = 0; k < walls.members.size(); ++k) {
     shares_the_baselines_bed(walls.members[k], k);
     EXPECT_EQ(walls.members[k].config.fault.wall_friction, 0.73);
