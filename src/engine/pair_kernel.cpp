@@ -217,6 +217,13 @@ __attribute__((target("avx2"))) inline Lanes load4(const Hot* h0, const Hot* h1,
   return {a, b, c, d, e, f, g, q};
 }
 
+// law::series, four at a time: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
+__attribute__((target("avx2"))) inline __m256d series4(__m256d a, __m256d b) {
+  const __m256d s = _mm256_add_pd(a, b);
+  return _mm256_and_pd(_mm256_cmp_pd(s, _mm256_setzero_pd(), _CMP_GT_OQ),
+                       _mm256_div_pd(_mm256_mul_pd(a, b), s));
+}
+
 // Four contacts at once: contact() above, operation for operation.
 struct Contact4 {
   __m256d fn, nx, ny, fs, fx, fy, ti, tj;  // tj is the moment as added to j (minus contact()'s)
@@ -243,12 +250,7 @@ __attribute__((target("avx2"))) inline Contact4 contact4(const Lanes& a, const L
                              _mm256_mul_pd(_mm256_sub_pd(b.vy, a.vy), nx));
   vt = _mm256_sub_pd(vt, _mm256_mul_pd(b.w, aj));
   vt = _mm256_sub_pd(vt, _mm256_mul_pd(a.w, ai));
-  // law::series: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
-  const __m256d skn = _mm256_add_pd(a.kn, b.kn), sks = _mm256_add_pd(a.ks, b.ks);
-  const __m256d kn = _mm256_and_pd(_mm256_cmp_pd(skn, zero, _CMP_GT_OQ),
-                                   _mm256_div_pd(_mm256_mul_pd(a.kn, b.kn), skn));
-  const __m256d ks = _mm256_and_pd(_mm256_cmp_pd(sks, zero, _CMP_GT_OQ),
-                                   _mm256_div_pd(_mm256_mul_pd(a.ks, b.ks), sks));
+  const __m256d kn = series4(a.kn, b.kn), ks = series4(a.ks, b.ks);
   const __m256d fn = _mm256_and_pd(_mm256_cmp_pd(ov, zero, _CMP_GT_OQ), _mm256_mul_pd(kn, ov));
   __m256d fs = _mm256_sub_pd(fs_old, _mm256_mul_pd(ks, _mm256_mul_pd(vt, hv)));
   const __m256d cap = _mm256_mul_pd(mu, fn);
@@ -261,8 +263,7 @@ __attribute__((target("avx2"))) inline Contact4 contact4(const Lanes& a, const L
   const __m256d tj = _mm256_xor_pd(_mm256_mul_pd(aj, fs), sign);
   if constexpr (Roll) {
     // law::effective_radius (series), law::rolling_stiffness, law::rolling_moment
-    const __m256d rb = _mm256_and_pd(_mm256_cmp_pd(rs, zero, _CMP_GT_OQ),
-                                     _mm256_div_pd(_mm256_mul_pd(a.r, b.r), rs));
+    const __m256d rb = series4(a.r, b.r);
     const __m256d kr = _mm256_mul_pd(ks, _mm256_mul_pd(rb, rb));
     __m256d mr = _mm256_sub_pd(mr_old, _mm256_mul_pd(kr, _mm256_mul_pd(_mm256_sub_pd(b.w, a.w), hv)));
     const __m256d mcap = _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(mu_r), rb), fn);
@@ -344,13 +345,6 @@ __attribute__((target("avx2"))) void owned_avx2(const Owned& o, const PairList& 
   if (q < count)
     owned_scalar<Roll>(o, p, list ? list + q : nullptr, k0 + q, count - q,
                        fs_j ? fs_j + q : nullptr, Roll && mr_j ? mr_j + q : nullptr, h);
-}
-
-// law::series, four at a time: s > 0 ? a b / s : 0 (a NaN s compares false: 0 too)
-__attribute__((target("avx2"))) inline __m256d series4(__m256d a, __m256d b) {
-  const __m256d s = _mm256_add_pd(a, b);
-  return _mm256_and_pd(_mm256_cmp_pd(s, _mm256_setzero_pd(), _CMP_GT_OQ),
-                       _mm256_div_pd(_mm256_mul_pd(a, b), s));
 }
 
 // law::critical_step_squared, four at a time: k > 0 ? m / k : infinity

@@ -760,17 +760,15 @@ double World::lane_dt_min(std::size_t lane, const Wall* walls) {
       const unsigned* l = list ? list + c : nullptr;
       (avx2 ? kernel::pair_stiffness_avx2 : kernel::pair_stiffness_scalar)(
           hot_.data(), I, J, l, k0 + c, n, kn, ks, roll_pairs ? kr : nullptr);
+      auto credit = [&](int ball, std::size_t q) {  // a lane sums only the balls it owns
+        const auto b = static_cast<std::size_t>(ball);
+        if (b < ln.b0 || b >= ln.b1) return;
+        KT[b] += kn[q], KR[b] += ks[q];
+        if (roll_pairs) KM[b] += kr[q];
+      };
       for (std::size_t q = 0; q < n; ++q) {
         const std::size_t k = l ? l[q] : k0 + c + q;
-        const auto i = static_cast<std::size_t>(I[k]), j = static_cast<std::size_t>(J[k]);
-        if (i >= ln.b0 && i < ln.b1) {
-          KT[i] += kn[q], KR[i] += ks[q];
-          if (roll_pairs) KM[i] += kr[q];
-        }
-        if (j >= ln.b0 && j < ln.b1) {
-          KT[j] += kn[q], KR[j] += ks[q];
-          if (roll_pairs) KM[j] += kr[q];
-        }
+        credit(I[k], q), credit(J[k], q);
       }
     }
   };
