@@ -422,8 +422,10 @@ void World::rebuild_lists() {
   S.fill.assign(S.cstart.begin(), S.cstart.end() - 1);
   for (std::size_t i = 0; i < n; ++i) S.items[S.fill[S.cell[i]]++] = static_cast<int>(i);
   S.nint.resize(n), S.ncross.resize(n), S.nwall.resize(n);
+  S.packed.resize(n);
   const int nt = nthreads();
   S.rows.resize(static_cast<std::size_t>(nt));
+  S.cand.resize(static_cast<std::size_t>(nt));
   S.walls.resize(static_cast<std::size_t>(nt));
   prow_.resize(n + 1), crow_.resize(n + 1), wrow_.resize(n + 1);
 
@@ -463,24 +465,41 @@ void World::rebuild_lists() {
     const std::size_t lo = t * n / T, hi = (t + 1) * n / T;
     std::vector<int>& buf = S.rows[t];
     std::vector<int>& wbuf = S.walls[t];
+    std::vector<int>& cand = S.cand[t];
     buf.clear();
     wbuf.clear();
+#pragma omp for schedule(static)
+    for (std::size_t e = 0; e < n; ++e) {
+      const auto j = static_cast<std::size_t>(S.items[e]);
+      S.packed[e] = ListScratch::Item{x_[j], y_[j], r_[j], S.items[e]};
+    }
     // Pass 1: each ball's candidates j > i within r_i + r_j + skin, sorted by j, split at the
     // end of its index range into internal and cross pairs; and its walls.
+    // (Branch-free: whether an item is a candidate is a coin toss the predictor loses, so
+    // every item is written and the count advances by the test.)
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t start = buf.size();
       const std::size_t c = S.cell[i], cx = c % gx, cy = c / gx;
       const double xi = x_[i], yi = y_[i], ri = r_[i];
+      const int ii = static_cast<int>(i);
       const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(gx - 1, cx + 1);
-      for (std::size_t yy = (cy > 0 ? cy - 1 : 0); yy <= std::min(gy - 1, cy + 1); ++yy)
+      const std::size_t y0 = cy > 0 ? cy - 1 : 0, y1 = std::min(gy - 1, cy + 1);
+      std::size_t span = 0;
+      for (std::size_t yy = y0; yy <= y1; ++yy) span += S.cstart[yy * gx + x1 + 1] - S.cstart[yy * gx + x0];
+      if (cand.size() < span) cand.resize(2 * span);
+      int* __restrict out = cand.data();
+      std::size_t m = 0;
+      for (std::size_t yy = y0; yy <= y1; ++yy) {
+        const ListScratch::Item* __restrict it = S.packed.data();
         for (std::size_t e = S.cstart[yy * gx + x0]; e < S.cstart[yy * gx + x1 + 1]; ++e) {
-          const int j = S.items[e];
-          if (static_cast<std::size_t>(j) <= i) continue;
-          const double dx = x_[j] - xi, dy = y_[j] - yi, cut = ri + r_[j] + skin;
-          if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
+          const double dx = it[e].x - xi, dy = it[e].y - yi, cut = ri + it[e].r + skin;
+          out[m] = it[e].j;
+          m += static_cast<std::size_t>((it[e].j > ii) & (dx * dx + dy * dy < cut * cut));
         }
-      for (std::size_t a = start + 1; a < buf.size(); ++a)  // insertion sort: rows are short
-        for (std::size_t b = a; b > start && buf[b - 1] > buf[b]; --b) std::swap(buf[b - 1], buf[b]);
+      }
+      for (std::size_t a = 1; a < m; ++a)  // insertion sort: rows are short
+        for (std::size_t b = a; b > 0 && out[b - 1] > out[b]; --b) std::swap(out[b - 1], out[b]);
+      buf.insert(buf.end(), out, out + m);
       const auto end = static_cast<int>(range_end(i));
       const auto split = std::lower_bound(buf.begin() + static_cast<std::ptrdiff_t>(start), buf.end(), end);
       S.nint[i] = static_cast<std::uint32_t>(split - (buf.begin() + static_cast<std::ptrdiff_t>(start)));
@@ -1091,11 +1110,18 @@ void World::step(long nsteps) {
   long done = 0;
   while (done < nsteps) {
     const bool governed_now = governed();
-    const double t0 = governed_now ? omp_get_wtime() : 0.0;
+    double t0 = governed_now ? omp_get_wtime() : 0.0;
     ensure_lists();
     const double h = dt();
     ensure_hot();
     ensure_lanes(nthreads());
+    // The first build of this object (lists, caches and lanes from nothing: about 80 steps' time on
+    // a 30 000-disk bed) belongs to no thread count.  Timed, it made the first chunk on all
+    // threads look a quarter slower than it was, and the first probe of fewer threads won.
+    if (!built_once_) {
+      built_once_ = true;
+      if (governed_now) t0 = omp_get_wtime();
+    }
     const long chunk = governed_now ? std::min(nsteps - done, governor_.steps_left()) : nsteps - done;
     const long d = advance(chunk, h);
     done += d;

@@ -302,6 +302,7 @@ class World {
   std::vector<std::vector<double>> lane_speed_saved_;  // lane_speed_ by lane count
   ThreadGovernor governor_;          // how many threads the next steps use (engine/threads.h)
   bool govern_threads_ = true;
+  bool built_once_ = false;          // this object has built its lists (step(): the first build is untimed)
   std::vector<int> halo_slot_;
   std::vector<kernel::Hot> halo_;
   std::size_t halo_n_ = 0;
@@ -321,6 +322,11 @@ class World {
     std::vector<std::uint32_t> cell;             // the cell grid (counting sort); a row of
     std::vector<std::size_t> cstart;             // three neighbouring cells is one run of items
     std::vector<int> items;
+    // the items' positions and radii in cell order: the search reads one stream, not three
+    // arrays at random
+    struct Item { double x, y, r; int j; };
+    std::vector<Item> packed;
+    std::vector<std::vector<int>> cand;          // per thread: one row's candidates, unsorted
     std::vector<std::size_t> fill;               // the counting sort's cursors
     std::vector<std::uint32_t> nint, ncross, nwall;  // per row
     std::vector<std::vector<int>> rows, walls;   // per thread: its rows' candidates, in order
