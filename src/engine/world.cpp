@@ -520,6 +520,7 @@ void World::rebuild_lists() {
       }
       const std::size_t np = prow_[n], nc = crow_[n], nw = wrow_[n];
       pi_.resize(np), pj_.resize(np), pfs_.resize(np), pfn_.resize(np), pnx_.resize(np), pny_.resize(np);
+      pmu_.resize(np), cmu_.resize(nc);
       ci_.resize(nc), cj_.resize(nc), cfs_.resize(nc);
       wwall_.resize(nw), wfs_.resize(nw), wfn_.resize(nw), wfx_.resize(nw), wfy_.resize(nw);
       if (rolling_) pmr_.resize(np), cmr_.resize(nc), wmr_.resize(nw);
@@ -531,6 +532,7 @@ void World::rebuild_lists() {
         const int j = buf[q++];
         pi_[p] = static_cast<int>(i);
         pj_[p] = j;
+        pmu_[p] = law::pair_friction(mu_[i], mu_[static_cast<std::size_t>(j)]);
         pfs_[p] = old_history(i, j, rolling_ ? &pmr_[p] : nullptr);
         pfn_[p] = pnx_[p] = pny_[p] = 0.0;
       }
@@ -538,6 +540,7 @@ void World::rebuild_lists() {
         const int j = buf[q++];
         ci_[p] = static_cast<int>(i);
         cj_[p] = j;
+        cmu_[p] = law::pair_friction(mu_[i], mu_[static_cast<std::size_t>(j)]);
         cfs_[p] = old_history(i, j, rolling_ ? &cmr_[p] : nullptr);
       }
       for (std::size_t k = wrow_[i]; k < wrow_[i + 1]; ++k) {
@@ -559,7 +562,7 @@ void World::rebuild_lists() {
   max_disp2_ = 0;
   std::fill(wall_disp_.begin(), wall_disp_.end(), 0.0);
   lists_dirty_ = false;
-  params_dirty_ = true;
+  // (the pair frictions were written with the rows: a friction changed since marks them)
   dt_dirty_ = true;
 }
 
@@ -716,7 +719,8 @@ void World::ensure_lists() {
 }
 
 // The friction (the smaller) of every candidate pair, cached because it changes only when the
-// balls' does.  (The contact stiffness is computed in the kernel from the hot records.)
+// balls' does: a list build writes it with the rows, this refresh follows set_ball_friction.
+// (The contact stiffness is computed in the kernel from the hot records.)
 void World::refresh_pair_params() {
   const Profile::Scope timed(profile_, "pair parameters");
   const std::size_t n = size();
