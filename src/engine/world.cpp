@@ -385,10 +385,10 @@ void World::rebuild_lists() {
   // The cells are a hair wider than the largest cut-off (2 r_max + skin), so a pair within its
   // cut-off is never two cells apart whatever the rounding of the binning; the lists do not
   // depend on the grid (each row is every candidate, sorted by index), only their cost does.
-  double xmin = 0, ymin = 0, h = 1;
+  double xmin = 0, ymin = 0, h = 1, rmax = 0;
   std::size_t gx = 1, gy = 1;
   if (n > 0) {
-    double xmax = x_[0], ymax = y_[0], rmax = 0;
+    double xmax = x_[0], ymax = y_[0];
     xmin = x_[0], ymin = y_[0];
     for (std::size_t i = 0; i < n; ++i) {
       xmin = std::min(xmin, x_[i]);
@@ -429,7 +429,21 @@ void World::rebuild_lists() {
   S.walls.resize(static_cast<std::size_t>(nt));
   prow_.resize(n + 1), crow_.resize(n + 1), wrow_.resize(n + 1);
 
+  // Each wall's box, widened by the largest reach and a margin far above rounding: a ball
+  // outside it is farther than its reach from the wall's own box, so the exact test below
+  // would say no (four compares for most balls and walls, instead of that test).
+  S.wbox.resize(walls_.size());
+  {
+    const double widen = (rmax + skin) * (1.0 + 1e-6) + 1e-9;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const Wall& wl = walls_[w];
+      S.wbox[w] = {std::min(wl.ax, wl.bx) - widen, std::max(wl.ax, wl.bx) + widen,
+                   std::min(wl.ay, wl.by) - widen, std::max(wl.ay, wl.by) + widen};
+    }
+  }
   auto near_wall = [&](std::size_t i, std::size_t w) {
+    const ListScratch::Box& box = S.wbox[w];
+    if (x_[i] < box.x0 || x_[i] > box.x1 || y_[i] < box.y0 || y_[i] > box.y1) return false;
     const Wall& wl = walls_[w];
     // far from the segment's bounding box: far from the segment (most balls, most walls)
     const double bx = std::max({0.0, std::min(wl.ax, wl.bx) - x_[i], x_[i] - std::max(wl.ax, wl.bx)});

@@ -327,6 +327,8 @@ class World {
     struct Item { double x, y, r; int j; };
     std::vector<Item> packed;
     std::vector<std::vector<int>> cand;          // per thread: one row's candidates, unsorted
+    struct Box { double x0, x1, y0, y1; };
+    std::vector<Box> wbox;                       // each wall's box, widened (ball-wall search)
     std::vector<std::size_t> fill;               // the counting sort's cursors
     std::vector<std::uint32_t> nint, ncross, nwall;  // per row
     std::vector<std::vector<int>> rows, walls;   // per thread: its rows' candidates, in order
