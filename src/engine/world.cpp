@@ -407,7 +407,7 @@ void World::rebuild_lists() {
     gy = static_cast<std::size_t>((ymax - ymin) / h) + 1;
   }
   // (multiplications, not divisions: the binning is a third of a rebuild's serial time, and
-  // rebuilds are every ~16 steps while a deposit falls)
+  // rebuilds are every ~6 steps while a deposit falls)
   const double inv_h = 1.0 / h;
   S.cell.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -445,7 +445,8 @@ void World::rebuild_lists() {
     const ListScratch::Box& box = S.wbox[w];
     if (x_[i] < box.x0 || x_[i] > box.x1 || y_[i] < box.y0 || y_[i] > box.y1) return false;
     const Wall& wl = walls_[w];
-    // far from the segment's bounding box: far from the segment (most balls, most walls)
+    // far from the segment's bounding box: far from the segment (the balls the widened box
+    // let through at its corners)
     const double bx = std::max({0.0, std::min(wl.ax, wl.bx) - x_[i], x_[i] - std::max(wl.ax, wl.bx)});
     const double by = std::max({0.0, std::min(wl.ay, wl.by) - y_[i], y_[i] - std::max(wl.ay, wl.by)});
     const double reach = r_[i] + skin;
@@ -576,7 +577,7 @@ void World::rebuild_lists() {
   max_disp2_ = 0;
   std::fill(wall_disp_.begin(), wall_disp_.end(), 0.0);
   lists_dirty_ = false;
-  // (the pair frictions were written with the rows: a friction changed since marks them)
+  params_dirty_ = false;  // the pair frictions were written with the rows
   dt_dirty_ = true;
 }
 
@@ -730,6 +731,31 @@ void World::ensure_lists() {
   if (!lists_dirty_ && list_expired(max_disp2_, wall_disp_, settings_.skin)) lists_dirty_ = true;
   if (lists_dirty_) rebuild_lists();
   if (params_dirty_) refresh_pair_params();
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> World::candidate_pairs() const {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  out.reserve(pj_.size() + cj_.size());
+  for (std::size_t k = 0; k < pj_.size(); ++k)
+    out.emplace_back(static_cast<std::size_t>(pi_[k]), static_cast<std::size_t>(pj_[k]));
+  for (std::size_t k = 0; k < cj_.size(); ++k)
+    out.emplace_back(static_cast<std::size_t>(ci_[k]), static_cast<std::size_t>(cj_[k]));
+  return out;
+}
+
+std::vector<double> World::candidate_frictions() const {
+  std::vector<double> out(pmu_.begin(), pmu_.end());
+  out.insert(out.end(), cmu_.begin(), cmu_.end());
+  return out;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> World::wall_candidates() const {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  if (wrow_.size() != size() + 1) return out;
+  for (std::size_t i = 0; i < size(); ++i)
+    for (std::size_t e = wrow_[i]; e < wrow_[i + 1]; ++e)
+      out.emplace_back(i, static_cast<std::size_t>(wwall_[e]));
+  return out;
 }
 
 // The friction (the smaller) of every candidate pair, cached because it changes only when the

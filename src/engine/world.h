@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/pair_kernel.h"
@@ -191,6 +192,11 @@ class World {
   void set_thread_governor(const ThreadGovernor& g) { governor_ = g; }
 
   std::size_t pair_capacity() const { return pj_.size() + cj_.size(); }  // candidate pairs
+  // The lists as last built (tests hold them to a brute-force oracle): each candidate pair
+  // (i, j), i < j, internal rows then cross rows; each (ball, wall) candidate.
+  std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs() const;
+  std::vector<std::pair<std::size_t, std::size_t>> wall_candidates() const;
+  std::vector<double> candidate_frictions() const;  // each candidate pair's, in that order
   std::size_t cross_pairs() const { return cj_.size(); }
   long rebuild_count() const { return rebuilds_; }
   // Reports where the steps' time goes to `p` (null: off, the default).  The world does not
@@ -302,7 +308,7 @@ class World {
   std::vector<std::vector<double>> lane_speed_saved_;  // lane_speed_ by lane count
   ThreadGovernor governor_;          // how many threads the next steps use (engine/threads.h)
   bool govern_threads_ = true;
-  bool built_once_ = false;          // this object has built its lists (step(): the first build is untimed)
+  bool built_once_ = false;          // step() has run on this object (its first build is untimed)
   std::vector<int> halo_slot_;
   std::vector<kernel::Hot> halo_;
   std::size_t halo_n_ = 0;
@@ -326,7 +332,7 @@ class World {
     // arrays at random
     struct Item { double x, y, r; int j; };
     std::vector<Item> packed;
-    std::vector<std::vector<int>> cand;          // per thread: one row's candidates, unsorted
+    std::vector<std::vector<int>> cand;          // per thread: the row being found (its first m)
     struct Box { double x0, x1, y0, y1; };
     std::vector<Box> wbox;                       // each wall's box, widened (ball-wall search)
     std::vector<std::size_t> fill;               // the counting sort's cursors
