@@ -30,9 +30,13 @@ lmp_rate() {  # ranks
   t=$(echo "$out" | sed -n 's/^Loop time of \([0-9.e+-]*\) on .*/\1/p' | tail -1)
   python3 -c "print($n * $steps / $t)"
 }
+# Each run's JSON goes to a file, parsed after the run: a pipeline starts every process at
+# once, and the parser's start-up (a third of a second of CPU behind a pyenv shim) took a core
+# from the run while its thread governor made its first decision (a false switch to one
+# thread and back: 2/1 threads 1.64 where the same binary gives 1.75 alone).
 scarp_rate() {  # threads
-  build/release/scarp bench --bed "$shared/bed30k.csv" --steps "$steps" --threads "$1" --json |
-    python3 -c "import json,sys; d=json.load(sys.stdin); print(d['particle_steps_per_s'], d['mean_contacts'], d['peak_rss_bytes_per_particle'])"
+  build/release/scarp bench --bed "$shared/bed30k.csv" --steps "$steps" --threads "$1" --json > "$work/run.json"
+  python3 -c "import json,sys; d=json.load(sys.stdin); print(d['particle_steps_per_s'], d['mean_contacts'], d['peak_rss_bytes_per_particle'])" < "$work/run.json"
 }
 echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p')"
 repeats=${SCARP_BENCH_REPEATS:-3}
@@ -50,8 +54,8 @@ done
 # the stages' overheads: the fault stage on the same bed (scarp bench --case fault), against
 # the bed case of the same sitting
 fault_rate() {  # threads
-  build/release/scarp bench --bed "$shared/bed30k.csv" --case fault --threads "$1" --json |
-    python3 -c "import json,sys; print(json.load(sys.stdin)['particle_steps_per_s'])"
+  build/release/scarp bench --bed "$shared/bed30k.csv" --case fault --threads "$1" --json > "$work/run.json"
+  python3 -c "import json,sys; print(json.load(sys.stdin)['particle_steps_per_s'])" < "$work/run.json"
 }
 f1=0; f2=0
 for r in $(seq "$repeats"); do

@@ -415,14 +415,16 @@ void World::rebuild_lists() {
     const auto cy = std::min(gy - 1, static_cast<std::size_t>((y_[i] - ymin) * inv_h));
     S.cell[i] = static_cast<std::uint32_t>(cy * gx + cx);
   }
+  // (cstart[c + 1] counts, then ends, then, filled from the last ball down, starts cell c:
+  // stable in ball index with no cursor array; shifted down one, cstart[c] starts cell c)
   S.cstart.assign(gx * gy + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++S.cstart[S.cell[i] + 1];
   for (std::size_t c = 0; c < gx * gy; ++c) S.cstart[c + 1] += S.cstart[c];
   S.items.resize(n);
-  S.fill.assign(S.cstart.begin(), S.cstart.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) S.items[S.fill[S.cell[i]]++] = static_cast<int>(i);
+  for (std::size_t i = n; i-- > 0;) S.items[--S.cstart[S.cell[i] + 1]] = static_cast<int>(i);
+  std::copy(S.cstart.begin() + 1, S.cstart.end(), S.cstart.begin());
+  S.cstart.back() = static_cast<std::uint32_t>(n);
   S.nint.resize(n), S.ncross.resize(n), S.nwall.resize(n);
-  S.packed.resize(n);
   const int nt = nthreads();
   S.rows.resize(static_cast<std::size_t>(nt));
   S.cand.resize(static_cast<std::size_t>(nt));
@@ -483,11 +485,6 @@ void World::rebuild_lists() {
     std::vector<int>& cand = S.cand[t];
     buf.clear();
     wbuf.clear();
-#pragma omp for schedule(static)
-    for (std::size_t e = 0; e < n; ++e) {
-      const auto j = static_cast<std::size_t>(S.items[e]);
-      S.packed[e] = ListScratch::Item{x_[j], y_[j], r_[j], S.items[e]};
-    }
     // Pass 1: each ball's candidates j > i within r_i + r_j + skin, sorted by j, split at the
     // end of its index range into internal and cross pairs; and its walls.
     // (Branch-free: whether an item is a candidate is a coin toss the predictor loses, so
@@ -504,14 +501,18 @@ void World::rebuild_lists() {
       if (cand.size() < span) cand.resize(2 * span);
       int* __restrict out = cand.data();
       std::size_t m = 0;
-      for (std::size_t yy = y0; yy <= y1; ++yy) {
-        const ListScratch::Item* __restrict it = S.packed.data();
+      const int* __restrict items = S.items.data();
+      const double* __restrict X = x_.data();
+      const double* __restrict Y = y_.data();
+      const double* __restrict RR = r_.data();
+      for (std::size_t yy = y0; yy <= y1; ++yy)
         for (std::size_t e = S.cstart[yy * gx + x0]; e < S.cstart[yy * gx + x1 + 1]; ++e) {
-          const double dx = it[e].x - xi, dy = it[e].y - yi, cut = ri + it[e].r + skin;
-          out[m] = it[e].j;
-          m += static_cast<std::size_t>((it[e].j > ii) & (dx * dx + dy * dy < cut * cut));
+          const int j = items[e];
+          const auto uj = static_cast<std::size_t>(j);
+          const double dx = X[uj] - xi, dy = Y[uj] - yi, cut = ri + RR[uj] + skin;
+          out[m] = j;
+          m += static_cast<std::size_t>((j > ii) & (dx * dx + dy * dy < cut * cut));
         }
-      }
       for (std::size_t a = 1; a < m; ++a)  // insertion sort: rows are short
         for (std::size_t b = a; b > 0 && out[b - 1] > out[b]; --b) std::swap(out[b - 1], out[b]);
       buf.insert(buf.end(), out, out + m);
@@ -525,7 +526,9 @@ void World::rebuild_lists() {
       S.nwall[i] = static_cast<std::uint32_t>(wbuf.size() - wstart);
     }
 #pragma omp barrier
-#pragma omp single
+    // (the master thread grows the lists: in another thread's malloc arena a grown list
+    // leaves its old block where the main thread cannot reuse it, 30-50 B per ball of peak)
+#pragma omp masked
     {
       prow_[0] = crow_[0] = wrow_[0] = 0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -540,6 +543,7 @@ void World::rebuild_lists() {
       wwall_.resize(nw), wfs_.resize(nw), wfn_.resize(nw), wfx_.resize(nw), wfy_.resize(nw);
       if (rolling_) pmr_.resize(np), cmr_.resize(nc), wmr_.resize(nw);
     }
+#pragma omp barrier
     // Pass 2: each thread writes its own rows, with the shear history of surviving pairs.
     std::size_t q = 0, qw = 0;
     for (std::size_t i = lo; i < hi; ++i) {

@@ -326,16 +326,11 @@ class World {
     std::vector<double> pmr, cmr, wmr;
     std::vector<std::size_t> prow, crow, wrow;
     std::vector<std::uint32_t> cell;             // the cell grid (counting sort); a row of
-    std::vector<std::size_t> cstart;             // three neighbouring cells is one run of items
+    std::vector<std::uint32_t> cstart;           // three neighbouring cells is one run of items
     std::vector<int> items;
-    // the items' positions and radii in cell order: the search reads one stream, not three
-    // arrays at random
-    struct Item { double x, y, r; int j; };
-    std::vector<Item> packed;
     std::vector<std::vector<int>> cand;          // per thread: the row being found (its first m)
     struct Box { double x0, x1, y0, y1; };
     std::vector<Box> wbox;                       // each wall's box, widened (ball-wall search)
-    std::vector<std::size_t> fill;               // the counting sort's cursors
     std::vector<std::uint32_t> nint, ncross, nwall;  // per row
     std::vector<std::vector<int>> rows, walls;   // per thread: its rows' candidates, in order
   };
