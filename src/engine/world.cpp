@@ -485,6 +485,10 @@ void World::rebuild_lists() {
     std::vector<int>& cand = S.cand[t];
     buf.clear();
     wbuf.clear();
+    const int* __restrict items = S.items.data();
+    const double* __restrict X = x_.data();
+    const double* __restrict Y = y_.data();
+    const double* __restrict RR = r_.data();
     // Pass 1: each ball's candidates j > i within r_i + r_j + skin, sorted by j, split at the
     // end of its index range into internal and cross pairs; and its walls.
     // (Branch-free: whether an item is a candidate is a coin toss the predictor loses, so
@@ -501,10 +505,6 @@ void World::rebuild_lists() {
       if (cand.size() < span) cand.resize(2 * span);
       int* __restrict out = cand.data();
       std::size_t m = 0;
-      const int* __restrict items = S.items.data();
-      const double* __restrict X = x_.data();
-      const double* __restrict Y = y_.data();
-      const double* __restrict RR = r_.data();
       for (std::size_t yy = y0; yy <= y1; ++yy)
         for (std::size_t e = S.cstart[yy * gx + x0]; e < S.cstart[yy * gx + x1 + 1]; ++e) {
           const int j = items[e];
