@@ -1,6 +1,7 @@
 #include "config/sweep.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -10,6 +11,7 @@
 #include "config/experiment_toml.h"
 #include "config/toml_parser.h"
 #include "engine/errors.h"
+#include <fmt/format.h>
 
 namespace scarp {
 
@@ -45,8 +47,23 @@ std::string refused_key_reason(const std::string& key) {
   return "";
 }
 
-// The TOML text of a value node, in round-trip precision.
+// The TOML text of a value node. A float is written in the shortest form that reads back to the
+// same double (0.73, not toml++'s 0.72999999999999998), so labels and folder names show the
+// value as the file gave it; it keeps a '.' or an exponent, so it stays a TOML float.
 std::string value_text(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) {
+    const double v = f->get();
+    if (std::isfinite(v)) {
+      std::string t = fmt::format("{}", v);
+      if (t.find_first_of(".e") == std::string::npos) t += ".0";
+      return t;
+    }
+  }
+  if (const auto* a = n.as_array()) {
+    std::string t = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) t += (i ? ", " : "") + value_text(*a->get(i));
+    return t + "]";
+  }
   std::ostringstream o;
   n.visit([&](const auto& v) { o << toml::toml_formatter{v, toml::format_flags::allow_unicode_strings}; });
   return config_detail::text_back(o.str());
@@ -275,19 +292,24 @@ SweepConfig load_sweep(const std::string& path, const std::string& out_override)
            "the sweep has " + std::to_string(total) + " members, more than 'max_members' = " +
                std::to_string(s.max_members));
 
-  // every value alone, then every member, against the base experiment's validation
-  for (std::size_t a = 0; a < s.axes.size(); ++a)
-    for (std::size_t i = 0; i < s.axes[a].values.size(); ++i) {
+  // With one axis every member is the base plus one value, so a value that breaks the base
+  // experiment's validation is refused at its own position. With several, a value may need
+  // another axis's value to be valid (disk radii with a disk count that fits them), so only
+  // the members are checked: each member's whole experiment, below.
+  if (s.axes.size() == 1) {
+    const SweepAxis& ax = s.axes[0];
+    for (std::size_t i = 0; i < ax.values.size(); ++i) {
       ExperimentConfig c = s.base;
-      const toml::node& e = *arrays[a]->get(i);
-      set_experiment_key(c, s.axes[a].key, s.axes[a].values[i], at(path, e.source()));
+      const toml::node& e = *arrays[0]->get(i);
+      set_experiment_key(c, ax.key, ax.values[i], at(path, e.source()));
       try {
         validate_experiment(c, at(path, e.source()));
       } catch (const InputError& err) {
-        throw InputError(one_line(err.what()) + " (with '" + s.axes[a].key + "' = " +
-                         s.axes[a].values[i] + " on the base experiment " + s.base_path + ")");
+        throw InputError(one_line(err.what()) + " (with '" + ax.key + "' = " + ax.values[i] +
+                         " on the base experiment " + s.base_path + ")");
       }
     }
+  }
   for (const auto& combo : combos) {
     SweepGroup g;
     for (std::size_t a = 0; a < s.axes.size(); ++a) {

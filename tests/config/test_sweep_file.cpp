@@ -105,6 +105,20 @@ TEST(SweepFile, BadFilesAreRefusedInOneLineNamingTheKey) {
   m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.002]\n\"fault.profile_every_m\" = [0.003]\n");
   EXPECT_NE(m.find("member 0 (fault.throw_m = 0.002, fault.profile_every_m = 0.003"), std::string::npos) << m;
   EXPECT_NE(m.find("'fault.profile_every_m'"), std::string::npos) << m;
+  // one axis: a value that breaks the base is refused at its own position
+  m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.05, 0.0005]\n");
+  EXPECT_NE(m.find(":3:26:"), std::string::npos) << m;
+  EXPECT_NE(m.find("(with 'fault.throw_m' = 0.0005 on the base experiment"), std::string::npos) << m;
+  // invalid alone, valid together: several axes are checked member by member only
+  const SweepConfig together = load_sweep(d.file(
+      b + "combine = \"zip\"\n[vary]\n\"fault.throw_m\" = [0.0005, 0.05]\n"
+          "\"fault.profile_every_m\" = [0.0005, 0.001]\n"));
+  ASSERT_EQ(together.members.size(), 2u);
+  EXPECT_EQ(together.members[0].config.fault.throw_m, 0.0005);
+  EXPECT_EQ(together.members[0].config.fault.profile_every_m, 0.0005);
+  m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.0005, 0.05]\n"
+                     "\"fault.profile_every_m\" = [0.0005, 0.001]\n");  // the grid pairs 0.0005 with 0.001
+  EXPECT_NE(m.find("member 1 (fault.throw_m = 0.0005, fault.profile_every_m = 0.001"), std::string::npos) << m;
   m = refused(d, b + "combine = \"zip\"\n[vary]\n\"fault.dip_deg\" = [45, 60]\n\"fault.throw_m\" = [0.01]\n");
   EXPECT_NE(m.find("'fault.throw_m' has 1 values, 'fault.dip_deg' has 2"), std::string::npos) << m;
   m = refused(d, b + "max_members = 5\nseeds = 2\n[vary]\n\"fault.dip_deg\" = [30, 45, 60]\n");
@@ -213,4 +227,22 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   EXPECT_EQ(dip.members[0].config.fault.dip_deg, 45);
   EXPECT_EQ(dip.members[8].config.fault.dip_deg, 75);
   EXPECT_EQ(dip.members[8].config.fault.g_levels, (std::vector<double>{80}));
+}
+
+TEST(SweepFile, ValuesAreNamedInTheirShortestExactForm) {
+  Dir d;
+  const SweepConfig s = load_sweep(
+      d.file("base = \"base.toml\"\n[vary]\n\"contact.friction\" = [0.73, 1.0, 2e-5]\n"
+             "\"specimen.radii_m\" = [[2.1e-3, 1.05e-3, 0.74e-3]]\n"));
+  ASSERT_EQ(s.members.size(), 3u);
+  EXPECT_EQ(s.members[0].values[0], "0.73");  // toml++ alone writes 0.72999999999999998
+  EXPECT_EQ(s.members[1].values[0], "1.0");   // still a float
+  EXPECT_EQ(s.members[2].values[0], "2e-05");
+  EXPECT_EQ(s.members[0].values[1], "[0.0021, 0.00105, 0.00074]");
+  EXPECT_EQ(s.members[0].config.contact.friction, 0.73);  // read back to the same double
+  EXPECT_EQ(s.members[2].config.contact.friction, 2e-5);
+  EXPECT_EQ(s.members[0].config.specimen.radii_m, (std::vector<double>{2.1e-3, 1.05e-3, 0.74e-3}));
+  EXPECT_EQ(s.members[0].name.rfind("friction=0.73_radii_m=-0.0021-0.00105-0.00074-_seed=7", 0), 0u)
+      << s.members[0].name;
+  EXPECT_NE(s.groups[0].label.find("contact.friction = 0.73"), std::string::npos) << s.groups[0].label;
 }
