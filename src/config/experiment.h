@@ -29,11 +29,6 @@ struct SpecimenConfig {            // [specimen]  (MODEL.md sections 3, 4, 6)
   // simulated seconds for the 1 m stack); a low value lets them fall freely and land in a
   // fraction of that.  contact.local_damping is restored after trimming.
   double deposition_damping = 0.7;
-  // Verlet-list skin while the deposited layers fall, until they land (mean coordination 1);
-  // 0.5 mm after.  A falling cloud outruns a 0.5 mm skin in ~6 steps, so a wider one saves list
-  // rebuilds; it changes the bits of the bed (the rebuilds' steps are part of the result), not
-  // its physics.  0 = 0.5 mm throughout (the beds made before the key existed).
-  double deposition_skin_m = 0.0;
   double settle_ratio = 0.01;             // "equilibrium": unbalanced-force ratio below this
   long settle_max_steps = 2000000;        // give up (an error) after this many steps
   double marker_spacing_m = 0.020;        // marker layers at 20, 40, ..., 200 mm

@@ -71,7 +71,6 @@ void for_each_field(C& c, V&& v) {
   v("specimen", "target_unit_weight_kN_m3", s.target_unit_weight_kN_m3, nonneg("kN/m^3"));
   v("specimen", "deposition_friction", s.deposition_friction, nonneg(""));
   v("specimen", "deposition_damping", s.deposition_damping, Rule{.lo = 0, .hi = 1, .hi_open = true});
-  v("specimen", "deposition_skin_m", s.deposition_skin_m, Rule{.lo = 0, .hi = 0.01, .unit = "m"});
   v("specimen", "settle_ratio", s.settle_ratio, Rule{.lo = 0, .hi = 1, .lo_open = true});
   v("specimen", "settle_max_steps", s.settle_max_steps, at_least(1));
   v("specimen", "marker_spacing_m", s.marker_spacing_m, positive("m"));
@@ -875,7 +874,6 @@ bool added_key_at_default(const ExperimentConfig& c, std::string_view table, std
     return (key == "local_damping" && c.fault.local_damping == -1.0) ||
            (key == "kappa_as_at_g" && c.fault.kappa_as_at_g == 0.0) ||
            (key == "wall_friction" && c.fault.wall_friction == -1.0);
-  if (table == "specimen") return key == "deposition_skin_m" && c.specimen.deposition_skin_m == 0.0;
   if (table != "contact") return false;
   return (key == "rolling_friction" && c.contact.rolling_friction == 0.0) ||
          (key == "wall_rolling_friction" && c.contact.wall_rolling_friction == 0.0);

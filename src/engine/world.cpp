@@ -873,12 +873,6 @@ double World::dt_from_lanes(double safety, const Slot* minima, std::size_t lanes
   return std::isfinite(dtmin) ? safety * dtmin : 1e-6;
 }
 
-void World::set_skin(double skin) {
-  if (!(skin > 0.0) || !std::isfinite(skin)) throw std::invalid_argument("set_skin: the skin must be > 0");
-  if (skin > settings_.skin) lists_dirty_ = true;
-  settings_.skin = skin;
-}
-
 void World::refresh_dt() {
   ensure_lists();
   ensure_hot();  // lane_dt_min reads them

@@ -108,10 +108,6 @@ class World {
   void set_g_level(double n) { settings_.g_level = n; }
   void set_threads(int n) { settings_.threads = n; }
   void set_fixed_dt(double dt) { settings_.fixed_dt = dt; dt_dirty_ = true; }
-  // The Verlet-list skin (m, > 0).  A wider one rebuilds the lists before the next step (they
-  // hold only the pairs within the old one); a narrower one keeps them, since they hold every
-  // pair it needs, and tests their expiry by it from now on.
-  void set_skin(double skin);
   // Per-ball stiffness (N/m); contact stiffnesses (computed in series at each contact) and
   // the time step follow.
   void set_ball_stiffness(std::size_t i, double kn, double ks);

@@ -163,9 +163,6 @@ struct scarp::record::Fields<scarp::GenerateResult> {
 namespace scarp {
 namespace {
 
-// The lists' skin of every stage; the deposit may fall with a wider one (specimen.deposition_skin_m).
-constexpr double kListSkin = 0.5e-3;
-
 // The deposit: the container, and specimen.layers layers of disks placed without overlap,
 // with the deposition's friction and damping and the Eq. 13 stiffness.
 World new_deposit(const ExperimentConfig& c, const DepthStiffness& law, double stack_top) {
@@ -174,7 +171,7 @@ World new_deposit(const ExperimentConfig& c, const DepthStiffness& law, double s
   s.g_level = 1.0;
   s.dt_safety = c.contact.dt_safety;
   s.threads = c.threads;
-  s.skin = sp.deposition_skin_m > 0 ? sp.deposition_skin_m : kListSkin;
+  s.skin = 0.5e-3;
   World w(s);
   add_container(w, container_from(c, stack_top * 1.2 + 0.05));
   BallMaterial mat;
@@ -267,11 +264,9 @@ GenerateResult run_generate(const ExperimentConfig& c, const StageContext& ctx) 
   long steps = 0;
   if (p.phase == 1) {
     so.landed_step = &p.landed;
-    so.landed_skin_m = kListSkin;  // (the deposit's own skin until it lands)
     steps += settle_phase(w, so, "generate: settling the deposited layers", ctx, save);
     so.landed_step = nullptr;
     p.deposit_steps = w.step_count();
-    w.set_skin(kListSkin);  // (already, once landed)
     trim_deposit(w, c, law);
     p.phase = 2;
     ckpt.maybe(payload, w.step_count(), true);

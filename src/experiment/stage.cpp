@@ -70,10 +70,8 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
     const double tc = ctx.profile ? wall_seconds() : 0.0;
     const Diagnostics d = w.diagnostics();
     const double ratio = d.unbalanced_ratio;
-    if (o.landed_step && *o.landed_step < 0 && d.coordination >= o.min_coordination) {
+    if (o.landed_step && *o.landed_step < 0 && d.coordination >= o.min_coordination)
       *o.landed_step = w.step_count();
-      if (o.landed_skin_m > 0) w.set_skin(o.landed_skin_m);
-    }
     if (ctx.progress) ctx.progress->ratio(w.step_count(), ratio, o.ratio_target);
     // A falling cloud with a few hard impacts can show a small ratio too: equilibrium also
     // needs a bed that rests on its contacts (mean coordination >= min_coordination).

@@ -120,7 +120,6 @@ struct SettleOptions {
   // When given and still < 0: set to the absolute step of the first check at which the balls
   // rest on their contacts (mean coordination >= min_coordination), e.g. a deposit has landed.
   long* landed_step = nullptr;
-  double landed_skin_m = 0;         // > 0: the lists' skin from that landing on (World::set_skin)
   GuardLimits guards;
 };
 

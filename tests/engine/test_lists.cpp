@@ -88,24 +88,24 @@ std::vector<Disk> cloud(unsigned seed, bool scattered) {
   return d;
 }
 
-Pairs oracle_pairs(const std::vector<Disk>& d, double skin = kSkin) {
+Pairs oracle_pairs(const std::vector<Disk>& d) {
   Pairs out;
   for (std::size_t i = 0; i < d.size(); ++i)
     for (std::size_t j = i + 1; j < d.size(); ++j) {
-      const double dx = d[j].x - d[i].x, dy = d[j].y - d[i].y, cut = d[i].r + d[j].r + skin;
+      const double dx = d[j].x - d[i].x, dy = d[j].y - d[i].y, cut = d[i].r + d[j].r + kSkin;
       if (dx * dx + dy * dy < cut * cut) out.emplace_back(i, j);
     }
   return out;
 }
 
-Pairs oracle_walls(const std::vector<Disk>& d, double skin = kSkin) {
+Pairs oracle_walls(const std::vector<Disk>& d) {
   Pairs out;
   const std::vector<Wall> w = walls();
   for (std::size_t i = 0; i < d.size(); ++i)
     for (std::size_t k = 0; k < w.size(); ++k) {
       double cx, cy;
       law::closest_on_segment(w[k].ax, w[k].ay, w[k].bx, w[k].by, d[i].x, d[i].y, cx, cy);
-      const double dx = d[i].x - cx, dy = d[i].y - cy, cut = d[i].r + skin;
+      const double dx = d[i].x - cx, dy = d[i].y - cy, cut = d[i].r + kSkin;
       if (dx * dx + dy * dy < cut * cut) out.emplace_back(i, k);
     }
   return out;
@@ -195,57 +195,4 @@ TEST(NeighbourList, EveryCandidateCarriesThePairsFriction) {
   w.step(1);
   ASSERT_EQ(w.rebuild_count(), builds);
   expect_frictions("set after the build");
-}
-
-// World::set_skin: a wider skin rebuilds the lists before the next step, to the oracle's at that
-// skin; a narrower one keeps them (a superset of what it needs) and tests their expiry by it.
-TEST(NeighbourList, AWiderSkinRebuildsAtOnceANarrowerOneKeepsTheListsAndJudgesThem) {
-  const std::vector<Disk> d = cloud(6, false);
-  const double wide = 3.0 * kSkin;
-  ASSERT_GT(oracle_pairs(d, wide).size(), oracle_pairs(d).size() + 100);
-  for (const int threads : {1, 2}) {
-    World::Settings s;
-    s.g_level = 0.0;
-    s.skin = kSkin;
-    s.threads = threads;
-    s.serial_below = 0;
-    s.fixed_dt = 1e-6;
-    World w(s);
-    w.set_adaptive_threads(false);
-    for (const Wall& x : walls()) w.add_wall(x);
-    for (const Disk& e : d) w.add_ball(e.x, e.y, e.r, material(1e7, 0.5, 0.7));
-    w.step(1);
-    auto sorted = [](Pairs p) { std::sort(p.begin(), p.end()); return p; };
-    ASSERT_EQ(sorted(w.candidate_pairs()), oracle_pairs(d));
-    const long b0 = w.rebuild_count();
-    w.set_skin(wide);
-    EXPECT_EQ(w.settings().skin, wide);
-    w.step(1);  // nothing moves (no gravity, at rest, apart): only the skin changed
-    EXPECT_EQ(w.rebuild_count(), b0 + 1) << threads;
-    EXPECT_EQ(sorted(w.candidate_pairs()), oracle_pairs(d, wide)) << threads;
-    EXPECT_EQ(w.wall_candidates(), oracle_walls(d, wide)) << threads;
-    w.set_skin(kSkin);
-    w.step(1);
-    EXPECT_EQ(w.rebuild_count(), b0 + 1) << threads;  // kept: they hold every pair it needs
-    EXPECT_EQ(sorted(w.candidate_pairs()), oracle_pairs(d, wide)) << threads;
-    // one ball moves 0.6 skin over 1 000 steps: past half the narrow skin (expired), far
-    // within half the wide one the lists were built with
-    std::size_t free_ball = 0;  // the ball with the widest gap to any other or to a wall
-    double widest = 0;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      double gap = 1e9;
-      for (std::size_t j = 0; j < d.size(); ++j)
-        if (j != i) gap = std::min(gap, std::hypot(d[j].x - d[i].x, d[j].y - d[i].y) - d[i].r - d[j].r);
-      for (const Wall& x : walls()) gap = std::min(gap, wall_distance(x, d[i]) - d[i].r);
-      if (gap > widest) widest = gap, free_ball = i;
-    }
-    ASSERT_GT(widest, 0.6 * kSkin);  // it meets nothing on its way
-    w.set_ball_velocity(free_ball, 0.6 * kSkin / 1e-3, 0.0, 0.0);
-    w.step(1000);
-    EXPECT_EQ(w.rebuild_count(), b0 + 2) << threads;
-  }
-  World w;
-  EXPECT_THROW(w.set_skin(0.0), std::invalid_argument);
-  EXPECT_THROW(w.set_skin(-1e-3), std::invalid_argument);
-  EXPECT_THROW(w.set_skin(std::nan("")), std::invalid_argument);
 }
