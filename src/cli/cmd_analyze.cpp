@@ -43,6 +43,7 @@ void register_analyze(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto no_figures = std::make_shared<bool>(false);
   auto compare = std::make_shared<std::string>();
+  auto grain = std::make_shared<double>(0.0);
   auto* c = app.add_subcommand(
       "analyze",
       "Analyse saved fault runs: surface metrics, distortion zone, outcrop throw, figures");
@@ -54,13 +55,19 @@ void register_analyze(CLI::App& app) {
   c->add_option("--compare", *compare,
                 "another fault run folder (e.g. at half the speed): the RMS difference of the "
                 "profiles at the common throws");
-  c->callback([path, out, no_figures, compare] {
+  c->add_option("--grain-m", *grain,
+                "one fault run: set the analysis's lengths (smoothing 3.36 grains, hinge grid a "
+                "third, strain neighbourhood two) from this grain, m, instead of the run's largest "
+                "disk diameter, to measure runs of other disk sizes at one resolution; replaces "
+                "the run's analysis/")
+      ->check(CLI::PositiveNumber);
+  c->callback([path, out, no_figures, compare, grain] {
     namespace fs = std::filesystem;
     const std::string p = *path;
     if (fs::is_directory(p) && fs::exists(p + "/profiles.csv")) {  // one run
       ExperimentConfig cfg = config_for_run(p);
       if (*no_figures) cfg.output.figures = false;
-      const RunAnalysis a = analyze_fault_run(cfg, p, cfg.output.figures);
+      const RunAnalysis a = analyze_fault_run(cfg, p, cfg.output.figures, nullptr, *grain);
       print_run(a);
       std::printf("summary: %s/analysis/summary.json\n", p.c_str());
       if (!compare->empty()) {
@@ -89,6 +96,9 @@ void register_analyze(CLI::App& app) {
       }
       return;
     }
+    if (*grain > 0)
+      throw InputError(p + ": --grain-m applies to one fault run folder (<out>/fault-<N>g), "
+                           "not to a study");
     ExperimentConfig cfg;
     if (fs::is_directory(p)) {
       if (!fs::exists(p + "/experiment.toml"))

@@ -768,6 +768,8 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
   set_length(op, "hinge_x_min", win.hinges.x_min_m, N);
   set_length(op, "hinge_x_max", win.hinges.x_max_m, N);
   set_length(op, "hinge_grid", win.hinge_grid_m, N);
+  set_length(op, "grain", a.grain_m, N);
+  op.set("grain_from", a.grain_given ? "scarp analyze --grain-m" : "the largest disk diameter");
   j.set("options", std::move(op));
   std::vector<std::string> figs;
   for (const std::string& f : a.figures) figs.push_back(f.substr(std::string("analysis/").size()));
@@ -778,7 +780,7 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
 }  // namespace
 
 RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir, bool figures,
-                              const StageContext* ctx) {
+                              const StageContext* ctx, double grain_m) {
   const std::string initial = dir + "/" + layout::kInitialSpecimen;
   const std::string final_bed = dir + "/" + layout::kFinalSpecimen;
   if (!fs::exists(initial) || !fs::exists(final_bed) ||
@@ -795,6 +797,9 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   a.dip_deg = c.fault.dip_deg;
   double dmax = 0;
   for (double r : w1.radius()) dmax = std::max(dmax, 2.0 * r);
+  if (grain_m > 0) dmax = grain_m;
+  a.grain_m = dmax;
+  a.grain_given = grain_m > 0;
   a.windows = analysis_windows(c, dmax);
 
   analyze_surface(dir, w1, dmax, a, ctx);

@@ -88,6 +88,10 @@ struct RunAnalysis {
   double height_m = 0.2;
   double dip_deg = 60;
   double final_throw_m = 0;
+  // The grain every analysis length is set from (smoothing 3.36 grains, hinge grid a third,
+  // strain neighbourhood two): the run's largest disk diameter, or the one given.
+  double grain_m = 0;
+  bool grain_given = false;
   AnalysisWindows windows;
   ProfileSet profiles;
   std::vector<double> reaction_throw_m, reaction_fx, reaction_fy;
@@ -111,9 +115,12 @@ struct RunAnalysis {
 };
 
 // Analyses one saved run and writes <run>/analysis/summary.json (and the figures when
-// `figures`).  Throws InputError when the folder does not hold a finished run.
+// `figures`).  Throws InputError when the folder does not hold a finished run.  grain_m > 0
+// sets the analysis's lengths from that grain instead of the run's largest disk (`scarp
+// analyze --grain-m`: runs of other disk sizes measured at one resolution).
 RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& run_dir,
-                              bool figures, const StageContext* ctx = nullptr);
+                              bool figures, const StageContext* ctx = nullptr,
+                              double grain_m = 0);
 
 struct StudyAnalysis {
   std::vector<RunAnalysis> runs;     // ascending g-level

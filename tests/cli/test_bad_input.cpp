@@ -198,4 +198,13 @@ TEST_F(BadInput, BadMeasuredDataIsRefusedBeforeAnyStage) {
   r = run("analyze " + quote(exp.string()));
   expect_one_line_error(r, {"'output.measured_profiles_csv': ",
                             prof.string() + ":1: missing column 'throw_mm'"});
+
+  // --grain-m: one fault run's lengths, a positive length
+  write("exp.toml", "name = \"x\"\n");
+  r = run("analyze " + quote(exp.string()) + " --grain-m 0.003");
+  expect_one_line_error(r, {"--grain-m applies to one fault run folder"});
+  r = run("analyze " + quote(exp.string()) + " --grain-m -1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_FALSE(r.signaled);
+  EXPECT_NE(r.err.find("--grain-m"), std::string::npos) << r.err;
 }

@@ -10,6 +10,7 @@
 #include "config/experiment_toml.h"
 #include "experiment/analyze.h"
 #include "experiment/fault.h"
+#include "experiment/specimen.h"
 #include "experiment/study.h"
 #include "fault_bed.h"
 #include "io/atomic_file.h"
@@ -71,6 +72,23 @@ TEST(Analyze, RunSummaryHasTheDocumentedKeys) {
     EXPECT_TRUE(fs::exists(dir + "/" + f + ".svg")) << f;
   }
   EXPECT_GE(a.figures.size(), 6u);
+  // the lengths follow the largest disk, or the grain given (scarp analyze --grain-m)
+  double dmax = 0;
+  const World bed = load_specimen(tiny_bed());
+  for (double r : bed.radius()) dmax = std::max(dmax, 2.0 * r);
+  EXPECT_EQ(a.grain_m, dmax);
+  EXPECT_FALSE(a.grain_given);
+  EXPECT_DOUBLE_EQ(a.windows.metrics.smoothing_half_width_m, 3.36 * dmax);
+  EXPECT_NE(js.find("\"grain_from\": \"the largest disk diameter\""), std::string::npos);
+  const RunAnalysis g = analyze_fault_run(cr, dir, false, nullptr, 2.5 * dmax);
+  EXPECT_TRUE(g.grain_given);
+  EXPECT_EQ(g.grain_m, 2.5 * dmax);
+  EXPECT_DOUBLE_EQ(g.windows.metrics.smoothing_half_width_m, 3.36 * 2.5 * dmax);
+  EXPECT_DOUBLE_EQ(g.windows.strain_cutoff_m, 2.0 * 2.5 * dmax);
+  EXPECT_DOUBLE_EQ(g.windows.hinge_grid_m, std::max(1e-4, std::min(0.001, 2.5 * dmax / 3.0)));
+  const std::string jg = read_file(dir + "/analysis/summary.json");
+  EXPECT_NE(jg.find("\"grain_from\": \"scarp analyze --grain-m\""), std::string::npos);
+  EXPECT_NE(jg.find("\"grain_mm\""), std::string::npos);
 }
 
 TEST(Analyze, StudyAnalysisReportAndMeasuredProfiles) {
