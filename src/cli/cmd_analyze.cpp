@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/measured.h"
 #include "config/experiment_toml.h"
 #include "engine/errors.h"
@@ -60,7 +61,7 @@ void register_analyze(CLI::App& app) {
                 "third, strain neighbourhood two) from this grain, m, instead of the run's largest "
                 "disk diameter, to measure runs of other disk sizes at one resolution; replaces "
                 "the run's analysis/")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->callback([path, out, no_figures, compare, grain] {
     namespace fs = std::filesystem;
     const std::string p = *path;

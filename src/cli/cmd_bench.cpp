@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "experiment/benchmark.h"
 
 namespace scarp::cli {
@@ -27,7 +28,7 @@ void register_bench(CLI::App& app) {
   c->add_option("--rolling-friction", opt->rolling_friction,
                 "disk-disk rolling resistance mu_r (0: none; its cost against none)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   c->add_flag("--json", *json, "print one JSON object");
   c->callback([opt, json] {
     const BenchResult r = run_benchmark(*opt);

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/session.h"
 #include "experiment/fault.h"
 #include "experiment/layout.h"
@@ -20,13 +21,13 @@ void register_fault(CLI::App& app) {
       "fault", "Move the hanging-wall block along the fault to the throw, scanning the surface");
   add_common_options(c, *o);
   c->add_option("--g", *g, "g-level (default: the last of fault.g_levels)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_option("--specimen", *specimen,
                 "bed to fault (default: <out>/consolidate/specimen_<N>g.scarp, else "
                 "<out>/generate/specimen.scarp brought to N g)");
   c->add_option("--speed", *speed,
                 "block speed along the fault, m/s (overrides fault.speed_m_s; 0 = automatic)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   c->add_option("--suffix", *suffix,
                 "write into fault-<N>g-<suffix> (e.g. a run at another speed, to compare with "
                 "scarp analyze --compare)");

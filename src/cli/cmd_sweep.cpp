@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "config/sweep.h"
 #include "engine/errors.h"
 #include "experiment/sweep.h"
@@ -39,7 +40,7 @@ void register_sweep(CLI::App& app) {
   c->add_flag("--quiet", o->quiet, "no progress display");
   c->add_option("--checkpoint-every", o->checkpoint_every_s,
                 "seconds between checkpoints of every run")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   auto* slurm = c->add_flag("--slurm", o->slurm,
                             "submit the members as Slurm job arrays (sbatch) and return");
   c->add_option("--partition", o->partition, "Slurm partition (sbatch --partition)")->needs(slurm);
@@ -62,7 +63,7 @@ void register_sweep(CLI::App& app) {
                    ->check(CLI::IsMember({"bed", "member", "report"}))
                    ->group("");
   c->add_option("--index", o->index, "(internal) the task's bed or member index")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->group("")
       ->needs(task);
   task->excludes(slurm)->excludes(status)->excludes(report);

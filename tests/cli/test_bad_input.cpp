@@ -203,8 +203,12 @@ TEST_F(BadInput, BadMeasuredDataIsRefusedBeforeAnyStage) {
   write("exp.toml", "name = \"x\"\n");
   r = run("analyze " + quote(exp.string()) + " --grain-m 0.003");
   expect_one_line_error(r, {"--grain-m applies to one fault run folder"});
+  // numeric options out of range: one short line naming the option and the bound
   r = run("analyze " + quote(exp.string()) + " --grain-m -1");
-  EXPECT_NE(r.status, 0);
-  EXPECT_FALSE(r.signaled);
-  EXPECT_NE(r.err.find("--grain-m"), std::string::npos) << r.err;
+  expect_one_line_error(r, {"--grain-m", "'-1' must be > 0"});
+  EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;
+  r = run("fault " + quote(exp.string()) + " --speed -0.5");
+  expect_one_line_error(r, {"--speed", "'-0.5' must be >= 0"});
+  r = run("bench --rolling-friction x");
+  expect_one_line_error(r, {"--rolling-friction", "'x' is not a finite number"});
 }

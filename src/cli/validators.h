@@ -1,0 +1,36 @@
+// Range checks for numeric options that say the bound in one short line (CLI11's
+// PositiveNumber and NonNegativeNumber print "Value -1 not in range 0.000000 to 17976931..."
+// with the 309 digits of the largest double).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string>
+
+namespace scarp::cli {
+
+// A finite number above lo (or at it, when `or_equal`).
+inline CLI::Validator number_above(double lo, bool or_equal) {
+  const std::string bound = fmt::format("{} {:g}", or_equal ? ">=" : ">", lo);
+  return CLI::Validator(
+      [lo, or_equal, bound](std::string& s) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != s.size() || !std::isfinite(v)) return "'" + s + "' is not a finite number";
+        if (or_equal ? v >= lo : v > lo) return "";
+        return "'" + s + "' must be " + bound;
+      },
+      "NUMBER " + bound);
+}
+
+inline CLI::Validator positive() { return number_above(0.0, false); }
+inline CLI::Validator non_negative() { return number_above(0.0, true); }
+
+}  // namespace scarp::cli
