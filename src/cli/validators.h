@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 namespace scarp::cli {
@@ -16,14 +17,10 @@ inline CLI::Validator number_above(double lo, bool or_equal) {
   const std::string bound = fmt::format("{} {:g}", or_equal ? ">=" : ">", lo);
   return CLI::Validator(
       [lo, or_equal, bound](std::string& s) -> std::string {
-        double v = 0;
-        std::size_t used = 0;
-        try {
-          v = std::stod(s, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != s.size() || !std::isfinite(v)) return "'" + s + "' is not a finite number";
+        // (strtod, not stod: stod throws on a subnormal such as 5e-324, which is a number)
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "'" + s + "' is not a finite number";
         if (or_equal ? v >= lo : v > lo) return "";
         return "'" + s + "' must be " + bound;
       },

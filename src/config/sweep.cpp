@@ -296,12 +296,14 @@ SweepConfig load_sweep(const std::string& path, const std::string& out_override)
   // experiment's validation is refused at its own position. With several, a value may need
   // another axis's value to be valid (disk radii with a disk count that fits them), so only
   // the members are checked: each member's whole experiment, below.
-  if (s.axes.size() == 1) {
-    const SweepAxis& ax = s.axes[0];
+  // (every value's type and range are checked at its own position either way)
+  for (std::size_t a = 0; a < s.axes.size(); ++a) {
+    const SweepAxis& ax = s.axes[a];
     for (std::size_t i = 0; i < ax.values.size(); ++i) {
       ExperimentConfig c = s.base;
-      const toml::node& e = *arrays[0]->get(i);
+      const toml::node& e = *arrays[a]->get(i);
       set_experiment_key(c, ax.key, ax.values[i], at(path, e.source()));
+      if (s.axes.size() != 1) continue;
       try {
         validate_experiment(c, at(path, e.source()));
       } catch (const InputError& err) {
@@ -332,7 +334,17 @@ SweepConfig load_sweep(const std::string& path, const std::string& out_override)
       try {
         validate_experiment(m.config, path + ": " + desc);
       } catch (const InputError& err) {
-        throw InputError(one_line(err.what()));
+        // named at the position of the member's value of the key the message names, if one
+        const std::string msg = err.what();
+        for (std::size_t a = 0; a < s.axes.size(); ++a) {
+          if (msg.find("'" + s.axes[a].key + "'") == std::string::npos) continue;
+          try {
+            validate_experiment(m.config, at(path, arrays[a]->get(combo[a])->source()) + ": " + desc);
+          } catch (const InputError& e2) {
+            throw InputError(one_line(e2.what()));
+          }
+        }
+        throw InputError(one_line(msg));
       }
       m.name = folder_name(s.axes, m.values, seed, fingerprint(m.config));
       m.config.name = s.base.name + " [" + g.label + ", seed " + std::to_string(seed) + "]";

@@ -797,11 +797,11 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   a.dip_deg = c.fault.dip_deg;
   double dmax = 0;
   for (double r : w1.radius()) dmax = std::max(dmax, 2.0 * r);
-  if (grain_m > 0) dmax = grain_m;
-  a.grain_m = dmax;
+  a.grain_m = grain_m > 0 ? grain_m : dmax;
   a.grain_given = grain_m > 0;
-  a.windows = analysis_windows(c, dmax);
+  a.windows = analysis_windows(c, a.grain_m);
 
+  // (the windows' flatness tolerance is the disks' own: their bumps, whatever the grain given)
   analyze_surface(dir, w1, dmax, a, ctx);
   const Matched m = match_states(w0, w1);
   const DiskFields f = analyze_interior(c, w0, m, a);

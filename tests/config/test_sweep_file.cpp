@@ -109,6 +109,13 @@ TEST(SweepFile, BadFilesAreRefusedInOneLineNamingTheKey) {
   m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.05, 0.0005]\n");
   EXPECT_NE(m.find(":3:26:"), std::string::npos) << m;
   EXPECT_NE(m.find("(with 'fault.throw_m' = 0.0005 on the base experiment"), std::string::npos) << m;
+  // several axes: a value of the wrong type, or out of its range, is still named at its place
+  m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.05]\n\"fault.dip_deg\" = [45, \"steep\"]\n");
+  EXPECT_NE(m.find(":4:24:"), std::string::npos) << m;
+  EXPECT_NE(m.find("'fault.dip_deg' must be a number"), std::string::npos) << m;
+  m = refused(d, b + "[vary]\n\"fault.throw_m\" = [0.05]\n\"fault.dip_deg\" = [45, 95]\n");
+  EXPECT_NE(m.find(":4:24: member 1 (fault.throw_m = 0.05, fault.dip_deg = 95"), std::string::npos) << m;
+  EXPECT_NE(m.find("'fault.dip_deg' = 95 is out of range"), std::string::npos) << m;
   // invalid alone, valid together: several axes are checked member by member only
   const SweepConfig together = load_sweep(d.file(
       b + "combine = \"zip\"\n[vary]\n\"fault.throw_m\" = [0.0005, 0.05]\n"
