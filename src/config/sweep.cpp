@@ -292,11 +292,10 @@ SweepConfig load_sweep(const std::string& path, const std::string& out_override)
            "the sweep has " + std::to_string(total) + " members, more than 'max_members' = " +
                std::to_string(s.max_members));
 
-  // With one axis every member is the base plus one value, so a value that breaks the base
-  // experiment's validation is refused at its own position. With several, a value may need
-  // another axis's value to be valid (disk radii with a disk count that fits them), so only
-  // the members are checked: each member's whole experiment, below.
-  // (every value's type and range are checked at its own position either way)
+  // Every value's type is checked at its own position. With one axis every member is the base
+  // plus one value, so a value that breaks the base experiment's validation is refused there
+  // too; with several, a value may be valid only beside another axis's value (disk radii with a
+  // disk count that fits them), so the whole experiment is checked per member, below.
   for (std::size_t a = 0; a < s.axes.size(); ++a) {
     const SweepAxis& ax = s.axes[a];
     for (std::size_t i = 0; i < ax.values.size(); ++i) {
@@ -334,17 +333,17 @@ SweepConfig load_sweep(const std::string& path, const std::string& out_override)
       try {
         validate_experiment(m.config, path + ": " + desc);
       } catch (const InputError& err) {
-        // named at the position of the member's value of the key the message names, if one
+        // named again at the position of the member's value of the key the message names, if one
         const std::string msg = err.what();
-        for (std::size_t a = 0; a < s.axes.size(); ++a) {
-          if (msg.find("'" + s.axes[a].key + "'") == std::string::npos) continue;
-          try {
-            validate_experiment(m.config, at(path, arrays[a]->get(combo[a])->source()) + ": " + desc);
-          } catch (const InputError& e2) {
-            throw InputError(one_line(e2.what()));
-          }
+        std::size_t a = 0;
+        while (a < s.axes.size() && msg.find("'" + s.axes[a].key + "'") == std::string::npos) ++a;
+        if (a == s.axes.size()) throw InputError(one_line(msg));
+        try {
+          validate_experiment(m.config, at(path, arrays[a]->get(combo[a])->source()) + ": " + desc);
+        } catch (const InputError& named) {
+          throw InputError(one_line(named.what()));
         }
-        throw InputError(one_line(msg));
+        throw InputError(one_line(msg));  // (the same experiment fails again; never reached)
       }
       m.name = folder_name(s.axes, m.values, seed, fingerprint(m.config));
       m.config.name = s.base.name + " [" + g.label + ", seed " + std::to_string(seed) + "]";
