@@ -143,6 +143,8 @@ AnalysisWindows analysis_windows(const ExperimentConfig& c, double dmax) {
   w.hinges.half_width_m = h;
   w.hinges.x_min_m = std::max(wall4, c.fault.scan_x_min_m) + h;
   w.hinges.x_max_m = std::min(R, c.fault.scan_x_max_m) - h;
+  w.interior_x_min_m = wall4 + h;
+  w.interior_x_max_m = R - h;
   w.hinges.left_hinge_concave_down = c.fault.sense != "normal";
   // An increment of 2.5 mm is as small as the grain-scale bumps of the surface (disks up to
   // 3 mm): smoothed over only 3.4 D50 its slopes are the bumps', which made every run "reach
@@ -609,6 +611,14 @@ DiskFields analyze_interior(const ExperimentConfig& c, const World& w0, const Ma
   bo.x_min_m = win.hinges.x_min_m;
   bo.x_max_m = win.hinges.x_max_m;
   a.band = analysis::band_from_strain(m.x1, m.y1, f.shear, bo);
+  // the same band's thickness from the slip across it, disk by disk (no smoothing), over a
+  // window of half the bed's height either side of the centreline (the same for every disk size)
+  analysis::SlipZoneOptions so;
+  so.slab_m = bo.slab_m;
+  so.half_window_m = 0.5 * c.specimen.height_m;
+  so.x_min_m = win.interior_x_min_m;
+  so.x_max_m = win.interior_x_max_m;
+  a.band_slip = analysis::band_from_slip(m.x0, m.y0, m.x1, m.y1, a.band, so);
   return f;
 }
 
@@ -738,6 +748,34 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
     set_length(bs, "mean_horizontal_width", a.band.mean_width_m, N);
     bs.set("levels_measured", static_cast<long>(a.band.measured));
     j.set("band_from_strain", std::move(bs));
+  }
+  {  // the same band's thickness from the slip across it (band_slip.h)
+    Json bd = Json::object();
+    Json lv = Json::array();
+    std::vector<double> t;
+    for (const analysis::SlipZoneSlice& s : a.band_slip.slices) {
+      Json e = Json::object();
+      set_length(e, "elevation", s.elevation_m, N);
+      set_length(e, "centre_x", s.centre_x_m, N);
+      e.set("centreline_dip_deg", s.dip_deg);
+      set_length(e, "slip", s.slip_m, N);
+      set_length(e, "thickness_10_90", s.thickness_m, N);
+      set_length(e, "thickness_25_75", s.core_thickness_m, N);
+      e.set("disks", static_cast<long>(s.disks));
+      if (s.not_measured.empty())
+        e.set("not_measured", Json());
+      else
+        e.set("not_measured", s.not_measured);
+      lv.push(std::move(e));
+      t.push_back(s.thickness_m * 1e3);
+    }
+    bd.set("levels", std::move(lv));
+    bd.set("band_thickness_mm", Json::array(t));
+    set_length(bd, "mean_band_thickness", a.band_slip.mean_thickness_m, N);
+    set_length(bd, "mean_core_thickness", a.band_slip.mean_core_thickness_m, N);
+    set_length(bd, "half_window", 0.5 * a.height_m, N);
+    bd.set("levels_measured", static_cast<long>(a.band_slip.measured));
+    j.set("band_from_slip", std::move(bd));
   }
   Json re = Json::object();
   if (!a.reaction_fy.empty()) {

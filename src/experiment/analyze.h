@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "analysis/band.h"
+#include "analysis/band_slip.h"
 #include "analysis/distortion_zone.h"
 #include "analysis/surface_metrics.h"
 #include "analysis/windows.h"
@@ -49,6 +50,8 @@ struct AnalysisWindows {
   analysis::OutcropOptions outcrop;
   double hinge_grid_m = 0.001;
   double strain_cutoff_m = 0.006;
+  // inside the bed, clear of the walls (the moved hanging-wall wall's side too) by the smoothing
+  double interior_x_min_m = -analysis::kInf, interior_x_max_m = analysis::kInf;
 };
 AnalysisWindows analysis_windows(const ExperimentConfig& c, double max_diameter_m);
 analysis::FaultGeometry fault_geometry(const ExperimentConfig& c);
@@ -105,6 +108,7 @@ struct RunAnalysis {
   std::vector<analysis::LayerHinges> hinges;
   analysis::DistortionZone zone;
   analysis::BandFromStrain band;      // the band's thickness from the shear strain (band.h)
+  analysis::BandFromSlip band_slip;   // and from the slip across it, no smoothing (band_slip.h)
   bool curves_over_footwall = false;  // near-surface dip below the fault dip
   double max_extension = analysis::kNaN, x_max_extension_m = analysis::kNaN;
   double max_shortening = analysis::kNaN, x_max_shortening_m = analysis::kNaN;

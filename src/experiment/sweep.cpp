@@ -705,6 +705,10 @@ constexpr MetricDef kMetrics[] = {
     {"hinge_width", "distortion_zone.mean_width_mm", "mm", "hinge-to-hinge width", From::analysis},
     {"band_thickness", "band_from_strain.mean_band_thickness_mm", "mm",
      "band thickness from the strain field", From::analysis},
+    {"slip_thickness", "band_from_slip.mean_band_thickness_mm", "mm",
+     "slip zone thickness, 10-90 % (no smoothing)", From::analysis},
+    {"slip_core_thickness", "band_from_slip.mean_core_thickness_mm", "mm",
+     "slip zone core thickness, 25-75 % (no smoothing)", From::analysis},
     {"band_strain_width", "band_from_strain.mean_horizontal_width_mm", "mm",
      "horizontal band width from the strain field", From::analysis},
     {"zone_start_x", "surface.zone_start_x_mm", "mm", "deformation begins at x", From::analysis},
@@ -821,6 +825,8 @@ constexpr TrendDef kTrends[] = {
     {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "band_thickness", true, +1},
     {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "band_width", false, -1},
     {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "band_thickness", false, -1},
+    {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "slip_thickness", true, +1},
+    {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "slip_thickness", false, -1},
     {"steepest_slope_at_lowest_g", "the surface slope is steepest at the lowest g-level", "max_slope", true, +1},
 };
 
@@ -1195,9 +1201,11 @@ std::string trends_section(HtmlReport& rep, const SweepPlan& p, const Collected&
       "value(extreme g) - value(other g) and its 95 % interval (Student t, n - 1); 'expected' "
       "when the interval lies on the paper's side of zero, 'opposite' when it lies on the other, "
       "'unresolved' when it contains zero, 'not judged' with fewer than two pairs. A statement "
-      "holds only when every difference it needs is 'expected'. The band is measured twice: "
-      "band_width, the paper's hinge method (horizontal, by layer), and band_thickness, "
-      "perpendicular to the band from the strain field.");
+      "holds only when every difference it needs is 'expected'. The band is measured three ways: "
+      "band_width, the paper's hinge method (horizontal, by layer); band_thickness, "
+      "perpendicular to the band from the strain field; and slip_thickness, the zone that "
+      "carries the middle 80 % of the slip across the band, perpendicular, disk by disk with "
+      "no smoothing length (the one measure that does not widen with the analysis's grain).");
   std::string tcsv = "group,statement,metric,extreme_g,other_g,n,mean_difference,ci95_low,ci95_high,order,statement_order\n";
   for (std::size_t g = 0; g < p.sweep.groups.size(); ++g) {
     const std::vector<TrendResult>& trends = C.trends[g];

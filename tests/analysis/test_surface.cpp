@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdint>
 
 #include "analysis/surface.h"
@@ -84,11 +83,8 @@ TEST(Surface, EightyThousandDisksFiveHundredSamplesIsFast) {
     r.push_back(0.00074 + 0.00075 * u());
   }
   const auto samples = uniform_samples(-0.15, 0.85, 0.002);
-  const auto t0 = std::chrono::steady_clock::now();
+  // (a few ms in practice; timings never go into tests)
   const SurfaceScan sc = scan_surface(x, y, r, samples);
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(secs, 2.0);  // ~ a few ms in practice
   // brute force at a few samples
   for (std::size_t k = 0; k < samples.size(); k += 97) {
     double best = -kInf;

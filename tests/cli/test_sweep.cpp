@@ -92,6 +92,8 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
       {"max_slope_4g_deg", "fault-4g/analysis/summary.json:surface.max_slope_deg"},
       {"near_surface_dip_4g_deg", "fault-4g/analysis/summary.json:distortion_zone.near_surface_dip_deg"},
       {"band_thickness_4g_mm", "fault-4g/analysis/summary.json:band_from_strain.mean_band_thickness_mm"},
+      {"slip_thickness_4g_mm", "fault-4g/analysis/summary.json:band_from_slip.mean_band_thickness_mm"},
+      {"slip_core_thickness_4g_mm", "fault-4g/analysis/summary.json:band_from_slip.mean_core_thickness_mm"},
       {"kappa_4g", "fault-4g/summary.json:kappa_mid_depth"},
       {"settlement_last_mm", "consolidate/summary.json:settlement_last_mm"}};
   for (std::size_t g = 0; g < 2; ++g) {
