@@ -2,12 +2,16 @@
 """Paired differences between two sweeps' members, matched by seed (docs/fidelity.md).
 
     paired.py A/sweep/members.csv METRIC_A B/sweep/members.csv METRIC_B [--sign +1|-1]
+    paired.py --within METRIC_A METRIC_B A/sweep/members.csv [B/sweep/members.csv ...] [--sign +1|-1]
 
 prints, for the seeds finished in both, the mean of METRIC_A(seed) - METRIC_B(seed), its
 sample standard deviation and its 95 % interval (Student t, n - 1 degrees of freedom), and
 what the interval says about the expected sign: 'expected', 'opposite', 'unresolved' (it
 contains zero) or 'not judged' (fewer than two pairs) -- the rule of scarp's own sweep report
 (src/analysis/statistics.h), for comparisons across two sweeps, which that report does not make.
+With --within, each member's METRIC_A - METRIC_B (two g-levels of one bed) over the members of
+every sweep named, pooled: the beds of several sweeps as one sample (docs/fidelity.md pools the
+disk-size series this way, on the measured ground that its sizes give the same values).
 """
 import csv
 import math
@@ -36,13 +40,23 @@ def main(argv):
         k = argv.index("--sign")
         sign = int(argv[k + 1])
         del argv[k:k + 2]
-    if len(argv) != 5:
+    if len(argv) >= 5 and argv[1] == "--within":
+        ma, mb, d, names = argv[2], argv[3], [], []
+        for path in argv[4:]:
+            a, b = column(path, ma), column(path, mb)
+            for s in sorted(set(a) & set(b)):
+                d.append(a[s] - b[s])
+                names.append(f"{path.split('/sweep/')[0].rstrip('/').split('/')[-1]}:{s}")
+        n = len(d)
+        print(f"{ma} - {mb} over {n} beds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(names, d)))
+    elif len(argv) == 5:
+        a, b = column(argv[1], argv[2]), column(argv[3], argv[4])
+        seeds = sorted(set(a) & set(b))
+        d = [a[s] - b[s] for s in seeds]
+        n = len(d)
+        print(f"{argv[2]} - {argv[4]} over {n} seeds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(seeds, d)))
+    else:
         sys.exit(__doc__)
-    a, b = column(argv[1], argv[2]), column(argv[3], argv[4])
-    seeds = sorted(set(a) & set(b))
-    d = [a[s] - b[s] for s in seeds]
-    n = len(d)
-    print(f"{argv[2]} - {argv[4]} over {n} seeds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(seeds, d)))
     if n < 2:
         print("not judged (fewer than two pairs)")
         return

@@ -107,6 +107,7 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
       continue;
     }
     const double u_hw = median(hw), u_fw = median(fw);
+    q.hanging_wall_level_m = u_hw, q.footwall_level_m = u_fw;
     const double spread = median_abs_deviation(hw, u_hw) + median_abs_deviation(fw, u_fw);
     q.slip_m = u_hw - u_fw;
     if (!(std::fabs(q.slip_m) > o.min_slip_to_spread * spread) || q.slip_m == 0.0) {
@@ -117,7 +118,7 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
     }
     std::vector<double> s, u;
     for (const Sample& e : in) s.push_back(e.s), u.push_back(e.u);
-    const std::vector<double> f = isotonic_fit(u, q.slip_m > 0);
+    std::vector<double> f = isotonic_fit(u, q.slip_m > 0);
     auto at = [&](double frac) { return monotone_crossing(s, f, u_hw - frac * q.slip_m, q.slip_m > 0); };
     const double s10 = at(0.1), s25 = at(0.25), s50 = at(0.5), s75 = at(0.75), s90 = at(0.9);
     if (!std::isfinite(s10) || !std::isfinite(s90) || !std::isfinite(s25) || !std::isfinite(s75)) {
@@ -128,7 +129,9 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
     q.thickness_m = s90 - s10;
     q.core_thickness_m = s75 - s25;
     q.centre_x_m = cs.centre_x_m + s50 * norm;
-    out.slices.push_back(q);
+    q.s10_m = s10, q.s90_m = s90;
+    q.profile_s_m = std::move(s), q.profile_u_m = std::move(u), q.profile_fit_m = std::move(f);
+    out.slices.push_back(std::move(q));
   }
   double st = 0, sc = 0;
   for (const SlipZoneSlice& q : out.slices)

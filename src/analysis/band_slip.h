@@ -65,7 +65,11 @@ struct SlipZoneSlice {
   double thickness_m = kNaN;       // between the 10 % and 90 % crossings, perpendicular
   double core_thickness_m = kNaN;  // between the 25 % and 75 % crossings
   double centre_x_m = kNaN;        // where the 50 % crossing meets the slab's elevation
+  double hanging_wall_level_m = kNaN, footwall_level_m = kNaN;  // the two sides' levels of u
+  double s10_m = kNaN, s90_m = kNaN;  // the 10 % and 90 % crossings
   std::string not_measured;        // "" when measured
+  // the profile (cold: for the figure): the window's disks sorted by s, their u, the monotone fit
+  std::vector<double> profile_s_m, profile_u_m, profile_fit_m;
 };
 
 struct BandFromSlip {

@@ -413,6 +413,76 @@ void fig_disk_values(const std::string& stem, const std::string& title, const Ma
   plot::save(fig, stem);
 }
 
+// The slip across the band, slab by slab (band_slip.h): each disk's displacement along the
+// centreline against its distance across it, the monotone fit and the 10 % / 90 % crossings.
+bool fig_band_slip(const std::string& stem, const RunAnalysis& a) {
+  std::vector<const analysis::SlipZoneSlice*> shown;
+  for (const analysis::SlipZoneSlice& s : a.band_slip.slices)
+    if (std::isfinite(s.thickness_m)) shown.push_back(&s);
+  if (shown.empty()) return false;
+  const int cols = 2, panels = static_cast<int>(shown.size()) + 1, rows = (panels + 1) / 2;
+  plot::Figure fig(620, 170.0 * rows, rows, cols);
+  {  // first: the thicknesses by elevation, beside the strain field's
+    plot::Axes& ax = fig.axes(0, 0);
+    ax.title("The band's thickness by elevation, " + g_label(a.g_level) + " g");
+    ax.xlabel("thickness, perpendicular (mm)").ylabel("elevation (mm)");
+    std::vector<double> y, t90, t75, ys, ts;
+    for (const analysis::SlipZoneSlice& s : a.band_slip.slices)
+      if (std::isfinite(s.thickness_m)) {
+        y.push_back(s.elevation_m * 1e3);
+        t90.push_back(s.thickness_m * 1e3);
+        t75.push_back(s.core_thickness_m * 1e3);
+      }
+    for (const analysis::BandSlice& s : a.band.slices)
+      if (std::isfinite(s.thickness_m)) ys.push_back(s.elevation_m * 1e3), ts.push_back(s.thickness_m * 1e3);
+    plot::Style s1 = line_style("slip, 10-90 %", plot::cycle_color(0));
+    s1.marker = plot::Marker::Circle, s1.marker_size = 3;
+    plot::Style s2 = line_style("slip, 25-75 %", plot::cycle_color(1));
+    s2.marker = plot::Marker::Square, s2.marker_size = 3;
+    plot::Style s3 = line_style("strain field, FWHM", plot::cycle_color(2));
+    s3.marker = plot::Marker::Circle, s3.marker_size = 3, s3.dash = plot::Dash::Dashed;
+    ax.line(t90, y, s1).line(t75, y, s2);
+    if (!ys.empty()) ax.line(ts, ys, s3);
+    ax.legend(plot::Loc::Best);
+  }
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    const analysis::SlipZoneSlice& s = *shown[k];
+    const int p = static_cast<int>(k) + 1;
+    plot::Axes& ax = fig.axes(p / cols, p % cols);
+    ax.title(fmt::format("y = {:.0f} mm: 10-90 % {:.1f} mm, 25-75 % {:.1f} mm", s.elevation_m * 1e3,
+                         s.thickness_m * 1e3, s.core_thickness_m * 1e3));
+    ax.xlabel("distance across the band s (mm; hanging wall < 0)").ylabel("slip along it (mm)");
+    plot::Style dots;
+    dots.marker = plot::Marker::Circle;
+    dots.marker_size = 1.5;
+    dots.color = plot::cycle_color(0);
+    ax.scatter(mm(s.profile_s_m), mm(s.profile_u_m), dots);
+    plot::Style fit = line_style(k == 0 ? "monotone fit" : "", plot::cycle_color(1));
+    ax.line(mm(s.profile_s_m), mm(s.profile_fit_m), fit);
+    plot::Style mark = line_style(k == 0 ? "10 % and 90 % of the slip" : "", plot::Color::gray(0.3));
+    mark.dash = plot::Dash::Dashed;
+    mark.width = 1.0;
+    ax.vline(s.s10_m * 1e3, mark);
+    mark.label.clear();
+    ax.vline(s.s90_m * 1e3, mark);
+    if (k == 0) ax.legend(plot::Loc::Best);
+  }
+  if (panels % 2) {  // the grid's last cell: what the panels show
+    plot::TextStyle ts;
+    ts.axes_coords = true;
+    ts.size = 8;
+    plot::Axes& ax = fig.axes(rows - 1, 1);
+    ax.title("How the slip is read");
+    ax.text(0.03, 0.80, "dots: each disk in a 10 mm slab, its displacement along", ts);
+    ax.text(0.03, 0.68, "the band's centreline since faulting began", ts);
+    ax.text(0.03, 0.52, "levels: medians over the window's outer quarters", ts);
+    ax.text(0.03, 0.36, "fit: isotonic (monotone), no smoothing length", ts);
+    ax.text(0.03, 0.20, "thickness: between 10 % and 90 % of the slip", ts);
+  }
+  plot::save(fig, stem);
+  return true;
+}
+
 void fig_reaction(const std::string& stem, const RunAnalysis& a) {
   plot::Figure fig(560, 340);
   plot::Axes& ax = fig.axes();
@@ -663,11 +733,13 @@ void write_run_figures(const ExperimentConfig& c, const std::string& out, const 
                   m, shear, "shear strain", false, c, wall_lines_mm(w1));
   fig_disk_values(out + "/bed_rotation", "Disk rotation since the start of faulting, " + g + " g",
                   m, rot, "rotation (°)", true, c, wall_lines_mm(w1));
+  const bool slip_drawn = fig_band_slip(out + "/band_slip", a);
   if (!a.reaction_throw_m.empty()) fig_reaction(out + "/reaction", a);
   if (!a.metrics.empty()) fig_metrics(out + "/surface_metrics", a);
   a.figures = {"analysis/fig8_profiles", "analysis/fig17_profiles_snapshots",
                "analysis/fig19_markers_zone", "analysis/bed_layers",
                "analysis/bed_shear_strain", "analysis/bed_rotation"};
+  if (slip_drawn) a.figures.push_back("analysis/band_slip");
   if (!a.reaction_throw_m.empty()) a.figures.push_back("analysis/reaction");
   if (!a.metrics.empty()) a.figures.push_back("analysis/surface_metrics");
 }
