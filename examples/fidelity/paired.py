@@ -15,6 +15,7 @@ disk-size series this way, on the measured ground that its sizes give the same v
 """
 import csv
 import math
+import os
 import sys
 
 # t(0.975, dof), dof = 1..30 (standard tables; scarp computes them, this script only looks up)
@@ -23,15 +24,25 @@ T975 = [12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622,
         2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423]
 
 
-def column(path, metric):
+def column(path, metric, by_member=False):
+    """{seed: value} of the done members (one group: a seed names one member), or with
+    by_member {(group, seed): value}; a sweep with several groups must be read by member."""
     out = {}
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             if metric not in row:
                 sys.exit(f"{path}: no column {metric!r}")
             if row["status"] == "done" and row[metric] != "":
-                out[row["seed"]] = float(row[metric])
+                key = (row["group"], row["seed"]) if by_member else row["seed"]
+                if key in out:
+                    sys.exit(f"{path}: seed {row['seed']} names more than one member (several groups): not paired by seed")
+                out[key] = float(row[metric])
     return out
+
+
+def sweep_name(path):
+    """The sweep folder's name from SWEEP/sweep/members.csv."""
+    return os.path.basename(os.path.dirname(os.path.dirname(os.path.abspath(path))))
 
 
 def main(argv):
@@ -41,12 +52,15 @@ def main(argv):
         sign = int(argv[k + 1])
         del argv[k:k + 2]
     if len(argv) >= 5 and argv[1] == "--within":
-        ma, mb, d, names = argv[2], argv[3], [], []
+        ma, mb, d, names, seen = argv[2], argv[3], [], [], set()
         for path in argv[4:]:
-            a, b = column(path, ma), column(path, mb)
-            for s in sorted(set(a) & set(b)):
-                d.append(a[s] - b[s])
-                names.append(f"{path.split('/sweep/')[0].rstrip('/').split('/')[-1]}:{s}")
+            if os.path.realpath(path) in seen:
+                sys.exit(f"{path}: named twice (its beds would count twice)")
+            seen.add(os.path.realpath(path))
+            a, b = column(path, ma, True), column(path, mb, True)
+            for k in sorted(set(a) & set(b)):
+                d.append(a[k] - b[k])
+                names.append(f"{sweep_name(path)}:{k[1]}" + (f" (group {k[0]})" if k[0] != "0" else ""))
         n = len(d)
         print(f"{ma} - {mb} over {n} beds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(names, d)))
     elif len(argv) == 5:

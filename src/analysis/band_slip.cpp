@@ -65,15 +65,16 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
   if (y0.size() != n || x1.size() != n || y1.size() != n)
     throw std::invalid_argument("band_from_slip: the coordinates differ in size");
   if (!(o.slab_m > 0) || !(o.half_window_m > 0) || !(o.end_fraction > 0 && o.end_fraction < 0.5) ||
-      !(o.min_slip_to_spread >= 0))
+      !(o.min_slip_to_spread >= 0) || o.min_end_disks < 1 || !(o.min_slip_m >= 0) || !(o.max_strip_drift > 0))
     throw std::invalid_argument("band_from_slip: bad options");
   const double W = o.half_window_m, inner = (1.0 - o.end_fraction) * W;
   BandFromSlip out;
+  out.half_window_m = W;
   for (const BandSlice& cs : centreline.slices) {
     SlipZoneSlice q;
     q.elevation_m = cs.elevation_m;
     q.dip_deg = cs.dip_deg;
-    if (!std::isfinite(cs.centre_x_m) || !std::isfinite(cs.dip_deg)) {
+    if (!std::isfinite(cs.centre_x_m) || !(cs.dip_deg > 0.0 && cs.dip_deg < 90.0)) {
       q.not_measured = "no centreline here from the strain field" +
                        (cs.not_measured.empty() ? std::string() : " (" + cs.not_measured + ")");
       out.slices.push_back(q);
@@ -90,7 +91,8 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
       if (!(std::fabs(y1[i] - cs.elevation_m) <= 0.5 * o.slab_m) || !(x1[i] >= o.x_min_m && x1[i] <= o.x_max_m))
         continue;
       const double s = (x1[i] - cs.centre_x_m - b * (y1[i] - cs.elevation_m)) / norm;
-      if (std::fabs(s) <= W) in.push_back({s, ((x1[i] - x0[i]) * b + (y1[i] - y0[i])) / norm, i});
+      const double u = ((x1[i] - x0[i]) * b + (y1[i] - y0[i])) / norm;
+      if (std::fabs(s) <= W && std::isfinite(u)) in.push_back({s, u, i});
     }
     std::sort(in.begin(), in.end(), [](const Sample& a, const Sample& c) { return a.s < c.s || (a.s == c.s && a.i < c.i); });
     q.disks = in.size();
@@ -110,9 +112,9 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
     q.hanging_wall_level_m = u_hw, q.footwall_level_m = u_fw;
     const double spread = median_abs_deviation(hw, u_hw) + median_abs_deviation(fw, u_fw);
     q.slip_m = u_hw - u_fw;
-    if (!(std::fabs(q.slip_m) > o.min_slip_to_spread * spread) || q.slip_m == 0.0) {
+    if (!(std::fabs(q.slip_m) > o.min_slip_to_spread * spread) || !(std::fabs(q.slip_m) > o.min_slip_m)) {
       q.not_measured = "the slip across the window is not larger than " + std::to_string(o.min_slip_to_spread) +
-                       " times the spread of its two sides";
+                       " times the spread of its two sides (nor than " + std::to_string(o.min_slip_m * 1e3) + " mm)";
       out.slices.push_back(q);
       continue;
     }
@@ -123,6 +125,23 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
     const double s10 = at(0.1), s25 = at(0.25), s50 = at(0.5), s75 = at(0.75), s90 = at(0.9);
     if (!std::isfinite(s10) || !std::isfinite(s90) || !std::isfinite(s25) || !std::isfinite(s75)) {
       q.not_measured = "the monotone profile does not reach the 10 % and 90 % levels inside the window";
+      out.slices.push_back(q);
+      continue;
+    }
+    // the levels must be plateaus: neither crossing inside a strip, and the monotone fit nearly
+    // flat across each strip (else the levels are the zone's own tail and the zone is cut short)
+    double drift = 0;
+    {
+      std::size_t first_fw = s.size(), last_hw = 0;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        if (s[k] <= -inner) last_hw = k;
+        if (s[k] >= inner && first_fw == s.size()) first_fw = k;
+      }
+      drift = std::max(std::fabs(f[0] - f[last_hw]), std::fabs(f[first_fw] - f.back())) / std::fabs(q.slip_m);
+    }
+    if (s10 <= -inner || s90 >= inner || drift > o.max_strip_drift) {
+      q.not_measured = "the zone reaches the window's outer strips (the monotone fit changes by " +
+                       std::to_string(100.0 * drift) + " % of the slip across one): its levels would be its own tail";
       out.slices.push_back(q);
       continue;
     }

@@ -22,11 +22,16 @@
 //     1.349 sigma; for two sharp strands carrying the slip in parts, the distance between the
 //     strands where each fraction falls.
 // The measure cannot resolve less than the disks' own spacing across the band: its floor is the
-// grain itself, not a length of the analysis.  A slab is not measured (NaN, with the reason)
-// without a centreline from the strain field, when either outer strip holds fewer than
-// min_end_disks disks (the window leaves the bed, the block or the x range), or when the slip is
-// not larger than min_slip_to_spread times the strips' own spread (median absolute deviation
-// about their levels, summed).
+// grain itself, not a length of the analysis (the x range, which the caller may keep clear of
+// the walls, decides only which disks are sampled).  A slab is not measured (NaN, with the
+// reason) without a centreline from the strain field (a centre and a dip in (0, 90)), when
+// either outer strip holds fewer than min_end_disks disks (the window leaves the bed, the block
+// or the x range), when the slip is not larger than min_slip_to_spread times the strips' own
+// spread (median absolute deviation about their levels, summed) and than min_slip_m, when the
+// monotone profile does not reach the 10 % and 90 % levels inside the window, or when the zone
+// reaches the outer strips (a crossing inside one, or the monotone fit changing by more than
+// max_strip_drift of the slip across one: its levels would be its own tail).
+// Disks with a non-finite displacement are skipped.
 #pragma once
 
 #include <cstddef>
@@ -52,8 +57,10 @@ struct SlipZoneOptions {
   double slab_m = 0.010;
   double half_window_m = 0.100;   // W: the profile across the band spans s in [-W, W]
   double end_fraction = 0.25;     // f: the outer strips that give the two sides' levels
-  std::size_t min_end_disks = 5;
+  std::size_t min_end_disks = 5;   // >= 1
   double min_slip_to_spread = 5.0;
+  double min_slip_m = 1e-6;        // and an absolute floor (a rigid field's rounding is no slip)
+  double max_strip_drift = 0.05;   // the fit's change across an outer strip, as a fraction of the slip
   double x_min_m = -kInf, x_max_m = kInf;
 };
 
@@ -76,6 +83,7 @@ struct BandFromSlip {
   std::vector<SlipZoneSlice> slices;  // one per slice of the strain field's band, same order
   double mean_thickness_m = kNaN;     // over the slices with a thickness
   double mean_core_thickness_m = kNaN;
+  double half_window_m = kNaN;        // W, as used
   std::size_t measured = 0;
 };
 

@@ -416,10 +416,13 @@ void fig_disk_values(const std::string& stem, const std::string& title, const Ma
 // The slip across the band, slab by slab (band_slip.h): each disk's displacement along the
 // centreline against its distance across it, the monotone fit and the 10 % / 90 % crossings.
 bool fig_band_slip(const std::string& stem, const RunAnalysis& a) {
-  std::vector<const analysis::SlipZoneSlice*> shown;
+  std::vector<const analysis::SlipZoneSlice*> measured, shown;
   for (const analysis::SlipZoneSlice& s : a.band_slip.slices)
-    if (std::isfinite(s.thickness_m)) shown.push_back(&s);
-  if (shown.empty()) return false;
+    if (std::isfinite(s.thickness_m)) measured.push_back(&s);
+  if (measured.empty()) return false;
+  constexpr std::size_t kMaxShown = 9;  // evenly spaced through the measured slabs beyond that
+  for (std::size_t k = 0; k < std::min(kMaxShown, measured.size()); ++k)
+    shown.push_back(measured[measured.size() <= kMaxShown ? k : k * (measured.size() - 1) / (kMaxShown - 1)]);
   const int cols = 2, panels = static_cast<int>(shown.size()) + 1, rows = (panels + 1) / 2;
   plot::Figure fig(620, 170.0 * rows, rows, cols);
   {  // first: the thicknesses by elevation, beside the strain field's
@@ -833,6 +836,10 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
       set_length(e, "slip", s.slip_m, N);
       set_length(e, "thickness_10_90", s.thickness_m, N);
       set_length(e, "thickness_25_75", s.core_thickness_m, N);
+      set_length(e, "s_10", s.s10_m, N);
+      set_length(e, "s_90", s.s90_m, N);
+      set_length(e, "hanging_wall_level", s.hanging_wall_level_m, N);
+      set_length(e, "footwall_level", s.footwall_level_m, N);
       e.set("disks", static_cast<long>(s.disks));
       if (s.not_measured.empty())
         e.set("not_measured", Json());
@@ -845,7 +852,7 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
     bd.set("band_thickness_mm", Json::array(t));
     set_length(bd, "mean_band_thickness", a.band_slip.mean_thickness_m, N);
     set_length(bd, "mean_core_thickness", a.band_slip.mean_core_thickness_m, N);
-    set_length(bd, "half_window", 0.5 * a.height_m, N);
+    set_length(bd, "half_window", a.band_slip.half_window_m, N);
     bd.set("levels_measured", static_cast<long>(a.band_slip.measured));
     j.set("band_from_slip", std::move(bd));
   }

@@ -823,9 +823,9 @@ struct TrendDef {
 constexpr TrendDef kTrends[] = {
     {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "band_width", true, +1},
     {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "band_thickness", true, +1},
+    {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "slip_thickness", true, +1},
     {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "band_width", false, -1},
     {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "band_thickness", false, -1},
-    {"widest_band_at_lowest_g", "the shear band is widest at the lowest g-level", "slip_thickness", true, +1},
     {"narrowest_band_at_highest_g", "the shear band is narrowest at the highest g-level", "slip_thickness", false, -1},
     {"steepest_slope_at_lowest_g", "the surface slope is steepest at the lowest g-level", "max_slope", true, +1},
 };

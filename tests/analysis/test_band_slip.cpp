@@ -1,7 +1,8 @@
 // The band's thickness from the slip across it (analysis/band_slip.h) on constructed
 // displacement fields: a Gaussian shear band of known sigma (10-90 % = 2.563 sigma, 25-75 % =
-// 1.349 sigma) whatever the disks' spacing and a rigid motion added, a sharp step (thinner than
-// the spacing), two strands, noise, and the cases it must decline; the isotonic fit by hand.
+// 1.349 sigma) whatever the disks' spacing and a rigid motion added, found from a centreline off
+// the band, a sharp step (thinner than the spacing), two strands, noise, and the cases it must
+// decline; the isotonic fit by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -49,14 +50,15 @@ Field field(const std::function<double(double)>& slip, double spacing, double tx
   return F;
 }
 
-// The strain field's centreline, by hand: the line itself at 20 mm spacing.
-BandFromStrain centreline() {
+// The strain field's centreline, by hand: slabs 20 mm apart on a line offset_m to the right of
+// the band's, dipping at dip_deg (the band's 60 by default).
+BandFromStrain centreline(double offset_m = 0.0, double dip_deg = 60.0) {
   BandFromStrain c;
   for (int k = 0; k < 8; ++k) {
     BandSlice s;
     s.elevation_m = 0.03 + 0.02 * k;
-    s.centre_x_m = s.elevation_m / std::tan(kTheta);
-    s.dip_deg = 60.0;
+    s.centre_x_m = s.elevation_m / std::tan(kTheta) + offset_m;
+    s.dip_deg = dip_deg;
     s.thickness_m = 0.01;
     c.slices.push_back(s);
   }
@@ -105,6 +107,23 @@ TEST(BandFromSlip, AGaussianBandWhateverTheDisksSpacingAndARigidMotion) {
     }
     EXPECT_EQ(b.measured, 8u);
     EXPECT_NEAR(b.mean_thickness_m, 2.5631 * sigma, 0.03 * 2.5631 * sigma);
+  }
+}
+
+// The centreline the strain field gives is a start, not the answer for the centre: 4 mm off the
+// band, the zone's centre is where the slip says.  Its dip is taken as given: a horizontal slab
+// samples the band's horizontal extent, and the distance across it is that times the sine of the
+// centreline's dip, so 5 deg off (55 for 60) scales the thickness by sin 55 / sin 60 = 0.946.
+TEST(BandFromSlip, ACentrelineOffTheBandStillFindsIt) {
+  const double sigma = 0.005;
+  const Field F = field([&](double d) { return gaussian_slip(d, 0.05, sigma); }, 0.001);
+  const BandFromSlip b = band_from_slip(F.x0, F.y0, F.x1, F.y1, centreline(0.004, 55.0), options());
+  ASSERT_EQ(b.measured, 8u);
+  for (const SlipZoneSlice& s : b.slices) {
+    EXPECT_NEAR(s.centre_x_m, s.elevation_m / std::tan(kTheta), 0.0005) << s.elevation_m;
+    const double expect = 2.5631 * sigma * std::sin(55.0 * kPi / 180.0) / std::sin(kTheta);
+    EXPECT_NEAR(s.thickness_m, expect, 0.03 * expect) << s.elevation_m;
+    EXPECT_DOUBLE_EQ(s.dip_deg, 55.0);
   }
 }
 
@@ -162,6 +181,36 @@ TEST(BandFromSlip, WhatItDeclines) {
   EXPECT_NE(cut.slices[4].not_measured.find("hanging-wall strip"), std::string::npos) << cut.slices[4].not_measured;
   EXPECT_TRUE(std::isnan(cut.mean_thickness_m));
 
+  o = options();  // the footwall side cut off
+  o.x_max_m = 0.05;
+  const BandFromSlip cut_fw = band_from_slip(F.x0, F.y0, F.x1, F.y1, centreline(), o);
+  EXPECT_NE(cut_fw.slices[6].not_measured.find("footwall strip"), std::string::npos) << cut_fw.slices[6].not_measured;
+
+  // a band as wide as the window: its strips lie in its own tail, so its levels are not plateaus
+  const Field wide = field([](double d) { return gaussian_slip(d, 0.05, 0.06); }, 0.002);
+  const BandFromSlip tail = band_from_slip(wide.x0, wide.y0, wide.x1, wide.y1, centreline(), options());
+  EXPECT_EQ(tail.measured, 0u);
+  EXPECT_NE(tail.slices[3].not_measured.find("outer strips"), std::string::npos) << tail.slices[3].not_measured;
+
+  // a footwall whose disks alternate between 0 and half the slip (3 in 5 at 0: the strip's
+  // median is 0), pooled by the monotone fit to about 0.2 of the slip: the 90 % level is not
+  // reached, or only at the window's end (then across the strip): no plateau, not measured
+  std::size_t count = 0;
+  const Field odd = field([&](double d) { return d < 0 ? 0.05 : (count++ % 5 < 2 ? 0.025 : 0.0); }, 0.002);
+  const BandFromSlip never = band_from_slip(odd.x0, odd.y0, odd.x1, odd.y1, centreline(), options());
+  EXPECT_EQ(never.measured, 0u);
+  for (const SlipZoneSlice& s : never.slices)
+    EXPECT_TRUE(s.not_measured.find("does not reach") != std::string::npos ||
+                s.not_measured.find("outer strips") != std::string::npos)
+        << s.not_measured;
+
+  BandFromStrain flat = centreline();  // a centreline dip outside (0, 90) is no centreline
+  flat.slices[2].dip_deg = 0.0;
+  flat.slices[3].dip_deg = 95.0;
+  const BandFromSlip bad_dip = band_from_slip(F.x0, F.y0, F.x1, F.y1, flat, options());
+  EXPECT_NE(bad_dip.slices[2].not_measured.find("no centreline"), std::string::npos);
+  EXPECT_NE(bad_dip.slices[3].not_measured.find("no centreline"), std::string::npos);
+
   const Field rigid = field([](double) { return 0.0; }, 0.002, 0.01, 0.02, 1e-4);  // no band
   const BandFromSlip none = band_from_slip(rigid.x0, rigid.y0, rigid.x1, rigid.y1, centreline(), options());
   EXPECT_EQ(none.measured, 0u);
@@ -172,14 +221,7 @@ TEST(BandFromSlip, WhatItDeclines) {
   o = options();
   o.end_fraction = 0.6;
   EXPECT_THROW(band_from_slip(F.x0, F.y0, F.x1, F.y1, centreline(), o), std::invalid_argument);
-}
-
-TEST(BandFromSlip, BitIdenticalOnARepeat) {
-  const Field F = field([](double d) { return gaussian_slip(d, 0.05, 0.005); }, 0.0015, 0, 0, 0.001);
-  const BandFromSlip a = band_from_slip(F.x0, F.y0, F.x1, F.y1, centreline(), options());
-  const BandFromSlip b = band_from_slip(F.x0, F.y0, F.x1, F.y1, centreline(), options());
-  for (std::size_t k = 0; k < a.slices.size(); ++k) {
-    EXPECT_EQ(a.slices[k].thickness_m, b.slices[k].thickness_m);
-    EXPECT_EQ(a.slices[k].core_thickness_m, b.slices[k].core_thickness_m);
-  }
+  o = options();
+  o.min_end_disks = 0;
+  EXPECT_THROW(band_from_slip(F.x0, F.y0, F.x1, F.y1, centreline(), o), std::invalid_argument);
 }

@@ -101,6 +101,10 @@ TEST(SweepCli, GridSharesBedsAndGivesHandComputedStatistics) {
     EXPECT_EQ(grp.find("values.fault.dip_deg"), nullptr);  // the key is one member, not a path
     EXPECT_EQ(grp.get("values")->get("fault.dip_deg")->number(), g == 0 ? 45 : 60);
     EXPECT_EQ(grp.get("n")->number(), 2);
+    // the slip measure's section is written even where no slab is measured (a missing key would
+    // read as NaN on both sides and pass below as "missing")
+    EXPECT_TRUE(std::isfinite(member_metric(out / "members" / names[2 * g], "fault-4g/analysis/summary.json",
+                                            "band_from_slip.levels_measured")));
     for (const auto& [name, src] : metrics) {
       const std::string file = src.substr(0, src.find(':')), key = src.substr(src.find(':') + 1);
       const double a = member_metric(out / "members" / names[2 * g], file, key);
