@@ -54,6 +54,8 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
                     const std::function<void(long)>& checkpoint) {
   if (o.check_every <= 0) throw std::invalid_argument("settle: check_every must be > 0");
   const long start = w.step_count();
+  const long rebuilds0 = w.rebuild_count();
+  const double t_start = wall_seconds();
   GuardHistory hist;
   for (;;) {
     const long s = w.step_count();
@@ -70,8 +72,14 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
     const double tc = ctx.profile ? wall_seconds() : 0.0;
     const Diagnostics d = w.diagnostics();
     const double ratio = d.unbalanced_ratio;
-    if (o.landed_step && *o.landed_step < 0 && d.coordination >= o.min_coordination)
+    if (o.landed_step && *o.landed_step < 0 && d.coordination >= o.min_coordination) {
       *o.landed_step = w.step_count();
+      if (ctx.profile) {  // where the deposit's steps, rebuilds and time go: up to landing, then after
+        ctx.profile->count("steps to landing", w.step_count() - start);
+        ctx.profile->count("list rebuilds to landing", w.rebuild_count() - rebuilds0);
+        ctx.profile->count("ms to landing", std::lround(1e3 * (wall_seconds() - t_start)));
+      }
+    }
     if (ctx.progress) ctx.progress->ratio(w.step_count(), ratio, o.ratio_target);
     // A falling cloud with a few hard impacts can show a small ratio too: equilibrium also
     // needs a bed that rests on its contacts (mean coordination >= min_coordination).
