@@ -168,6 +168,27 @@ void set_length(Json& j, const std::string& key, double v_m, double N) {
   j["prototype"].set(key + "_m", v_m * N);
 }
 
+// A band section's per-slab entries (`levels`: the elevation, the measure's own keys from fill,
+// the reason it is not measured or null) and its thickness per slab (`band_thickness_mm`).
+template <class Slice, class Fill>
+void band_levels(Json& section, const std::vector<Slice>& slices, double N, Fill fill) {
+  Json lv = Json::array();
+  std::vector<double> t;
+  for (const Slice& s : slices) {
+    Json e = Json::object();
+    set_length(e, "elevation", s.elevation_m, N);
+    fill(e, s);
+    if (s.not_measured.empty())
+      e.set("not_measured", Json());
+    else
+      e.set("not_measured", s.not_measured);
+    lv.push(std::move(e));
+    t.push_back(s.thickness_m * 1e3);
+  }
+  section.set("levels", std::move(lv));
+  section.set("band_thickness_mm", Json::array(t));
+}
+
 Json metrics_json(const analysis::SurfaceMetrics& m, double N) {
   Json j = Json::object();
   set_length(j, "footwall_level", m.footwall_level_m, N);
@@ -799,26 +820,14 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
   j.set("particles", std::move(sh));
   {  // the band's thickness perpendicular to its centreline, from the shear strain (band.h)
     Json bs = Json::object();
-    Json lv = Json::array();
-    std::vector<double> t;
-    for (const analysis::BandSlice& s : a.band.slices) {
-      Json e = Json::object();
-      set_length(e, "elevation", s.elevation_m, N);
+    band_levels(bs, a.band.slices, N, [N](Json& e, const analysis::BandSlice& s) {
       set_length(e, "centre_x", s.centre_x_m, N);
       set_length(e, "horizontal_width", s.width_m, N);
       e.set("centreline_dip_deg", s.dip_deg);
       set_length(e, "thickness", s.thickness_m, N);
       e.set("peak_shear_strain", s.peak_strain);
       e.set("background_shear_strain", s.background_strain);
-      if (s.not_measured.empty())
-        e.set("not_measured", Json());
-      else
-        e.set("not_measured", s.not_measured);
-      lv.push(std::move(e));
-      t.push_back(s.thickness_m * 1e3);
-    }
-    bs.set("levels", std::move(lv));
-    bs.set("band_thickness_mm", Json::array(t));
+    });
     set_length(bs, "mean_band_thickness", a.band.mean_thickness_m, N);
     set_length(bs, "mean_horizontal_width", a.band.mean_width_m, N);
     bs.set("levels_measured", static_cast<long>(a.band.measured));
@@ -826,11 +835,7 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
   }
   {  // the same band's thickness from the slip across it (band_slip.h)
     Json bd = Json::object();
-    Json lv = Json::array();
-    std::vector<double> t;
-    for (const analysis::SlipZoneSlice& s : a.band_slip.slices) {
-      Json e = Json::object();
-      set_length(e, "elevation", s.elevation_m, N);
+    band_levels(bd, a.band_slip.slices, N, [N](Json& e, const analysis::SlipZoneSlice& s) {
       set_length(e, "centre_x", s.centre_x_m, N);
       e.set("centreline_dip_deg", s.dip_deg);
       set_length(e, "slip", s.slip_m, N);
@@ -841,15 +846,7 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
       set_length(e, "hanging_wall_level", s.hanging_wall_level_m, N);
       set_length(e, "footwall_level", s.footwall_level_m, N);
       e.set("disks", static_cast<long>(s.disks));
-      if (s.not_measured.empty())
-        e.set("not_measured", Json());
-      else
-        e.set("not_measured", s.not_measured);
-      lv.push(std::move(e));
-      t.push_back(s.thickness_m * 1e3);
-    }
-    bd.set("levels", std::move(lv));
-    bd.set("band_thickness_mm", Json::array(t));
+    });
     set_length(bd, "mean_band_thickness", a.band_slip.mean_thickness_m, N);
     set_length(bd, "mean_core_thickness", a.band_slip.mean_core_thickness_m, N);
     set_length(bd, "half_window", a.band_slip.half_window_m, N);
