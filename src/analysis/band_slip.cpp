@@ -70,6 +70,7 @@ BandFromSlip band_from_slip(Values x0, Values y0, Values x1, Values y1, const Ba
   const double W = o.half_window_m, inner = (1.0 - o.end_fraction) * W;
   BandFromSlip out;
   out.half_window_m = W;
+  out.end_fraction = o.end_fraction;
   for (const BandSlice& cs : centreline.slices) {
     SlipZoneSlice q;
     q.elevation_m = cs.elevation_m;

@@ -84,6 +84,7 @@ struct BandFromSlip {
   double mean_thickness_m = kNaN;     // over the slices with a thickness
   double mean_core_thickness_m = kNaN;
   double half_window_m = kNaN;        // W, as used
+  double end_fraction = kNaN;         // f, as used
   std::size_t measured = 0;
 };
 

@@ -45,6 +45,8 @@ void register_analyze(CLI::App& app) {
   auto no_figures = std::make_shared<bool>(false);
   auto compare = std::make_shared<std::string>();
   auto grain = std::make_shared<double>(0.0);
+  auto slip_window = std::make_shared<double>(0.0);
+  auto slip_fraction = std::make_shared<double>(0.0);
   auto* c = app.add_subcommand(
       "analyze",
       "Analyse saved fault runs: surface metrics, distortion zone, outcrop throw, figures");
@@ -62,13 +64,24 @@ void register_analyze(CLI::App& app) {
                 "disk diameter, to measure runs of other disk sizes at one resolution; replaces "
                 "the run's analysis/")
       ->check(positive());
-  c->callback([path, out, no_figures, compare, grain] {
+  c->add_option("--slip-half-window-m", *slip_window,
+                "one fault run: the half-width, m, of the window across the band over which the "
+                "slip is read (band_from_slip; default half the bed's height); replaces the run's "
+                "analysis/")
+      ->check(positive());
+  c->add_option("--slip-end-fraction", *slip_fraction,
+                "one fault run: the outer strips that give the two sides' slip levels, a fraction "
+                "of that window, in (0, 0.5) (default 0.25); replaces the run's analysis/")
+      ->check(open_interval(0.0, 0.5));
+  c->callback([path, out, no_figures, compare, grain, slip_window, slip_fraction] {
     namespace fs = std::filesystem;
     const std::string p = *path;
     if (fs::is_directory(p) && fs::exists(p + "/profiles.csv")) {  // one run
       ExperimentConfig cfg = config_for_run(p);
       if (*no_figures) cfg.output.figures = false;
-      const RunAnalysis a = analyze_fault_run(cfg, p, cfg.output.figures, nullptr, *grain);
+      const RunAnalysis a = analyze_fault_run(cfg, p, cfg.output.figures, nullptr,
+                                              {.grain_m = *grain, .slip_half_window_m = *slip_window,
+                                               .slip_end_fraction = *slip_fraction});
       print_run(a);
       std::printf("summary: %s/analysis/summary.json\n", p.c_str());
       if (!compare->empty()) {
@@ -97,9 +110,9 @@ void register_analyze(CLI::App& app) {
       }
       return;
     }
-    if (*grain > 0)
-      throw InputError(p + ": --grain-m applies to one fault run folder (<out>/fault-<N>g), "
-                           "not to a study");
+    if (*grain > 0 || *slip_window > 0 || *slip_fraction > 0)
+      throw InputError(p + ": --grain-m, --slip-half-window-m and --slip-end-fraction apply to one "
+                           "fault run folder (<out>/fault-<N>g), not to a study");
     ExperimentConfig cfg;
     if (fs::is_directory(p)) {
       if (!fs::exists(p + "/experiment.toml"))

@@ -27,6 +27,20 @@ inline CLI::Validator number_above(double lo, bool or_equal) {
       "NUMBER " + bound);
 }
 
+// A finite number strictly between lo and hi.
+inline CLI::Validator open_interval(double lo, double hi) {
+  const std::string bound = fmt::format("in ({:g}, {:g})", lo, hi);
+  return CLI::Validator(
+      [lo, hi, bound](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "'" + s + "' is not a finite number";
+        if (v > lo && v < hi) return "";
+        return "'" + s + "' must be " + bound;
+      },
+      "NUMBER " + bound);
+}
+
 inline CLI::Validator positive() { return number_above(0.0, false); }
 inline CLI::Validator non_negative() { return number_above(0.0, true); }
 

@@ -709,7 +709,8 @@ DiskFields analyze_interior(const ExperimentConfig& c, const World& w0, const Ma
   // window of half the bed's height either side of the centreline (the same for every disk size)
   analysis::SlipZoneOptions so;
   so.slab_m = bo.slab_m;
-  so.half_window_m = 0.5 * c.specimen.height_m;
+  so.half_window_m = a.overrides.slip_half_window_m > 0 ? a.overrides.slip_half_window_m : 0.5 * c.specimen.height_m;
+  if (a.overrides.slip_end_fraction > 0) so.end_fraction = a.overrides.slip_end_fraction;
   so.x_min_m = win.interior_x_min_m;
   so.x_max_m = win.interior_x_max_m;
   a.band_slip = analysis::band_from_slip(m.x0, m.y0, m.x1, m.y1, a.band, so);
@@ -850,6 +851,10 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
     set_length(bd, "mean_band_thickness", a.band_slip.mean_thickness_m, N);
     set_length(bd, "mean_core_thickness", a.band_slip.mean_core_thickness_m, N);
     set_length(bd, "half_window", a.band_slip.half_window_m, N);
+    bd.set("end_fraction", a.band_slip.end_fraction);
+    bd.set("window_from", a.overrides.slip_half_window_m > 0 || a.overrides.slip_end_fraction > 0
+                              ? "scarp analyze --slip-half-window-m / --slip-end-fraction"
+                              : "half the bed's height, outer quarters");
     bd.set("levels_measured", static_cast<long>(a.band_slip.measured));
     j.set("band_from_slip", std::move(bd));
   }
@@ -894,7 +899,8 @@ Json run_summary_json(const RunAnalysis& a, const std::string& dir) {
 }  // namespace
 
 RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir, bool figures,
-                              const StageContext* ctx, double grain_m) {
+                              const StageContext* ctx, const AnalysisOverrides& o) {
+  const double grain_m = o.grain_m;
   const std::string initial = dir + "/" + layout::kInitialSpecimen;
   const std::string final_bed = dir + "/" + layout::kFinalSpecimen;
   if (!fs::exists(initial) || !fs::exists(final_bed) ||
@@ -913,6 +919,7 @@ RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& dir,
   for (double r : w1.radius()) dmax = std::max(dmax, 2.0 * r);
   a.grain_m = grain_m > 0 ? grain_m : dmax;
   a.grain_given = grain_m > 0;
+  a.overrides = o;
   a.windows = analysis_windows(c, a.grain_m);
 
   // (the windows' flatness tolerance is the disks' own: their bumps, whatever the grain given)

@@ -85,6 +85,13 @@ struct ProfileDifference {
 std::vector<ProfileDifference> compare_profiles(const ProfileSet& a, const ProfileSet& b,
                                                 double half_width_m = 0.0);
 
+// What `scarp analyze` may set for one run instead of the run's own values (0: the run's).
+struct AnalysisOverrides {
+  double grain_m = 0;              // --grain-m: every analysis length from this grain, not the largest disk
+  double slip_half_window_m = 0;   // --slip-half-window-m: band_from_slip's window (else half the bed's height)
+  double slip_end_fraction = 0;    // --slip-end-fraction: its outer strips, a fraction of the window (else 0.25)
+};
+
 struct RunAnalysis {
   std::string dir;
   double g_level = 0;
@@ -95,6 +102,7 @@ struct RunAnalysis {
   // strain neighbourhood two): the run's largest disk diameter, or the one given.
   double grain_m = 0;
   bool grain_given = false;
+  AnalysisOverrides overrides;  // as given to analyze_fault_run
   AnalysisWindows windows;
   ProfileSet profiles;
   std::vector<double> reaction_throw_m, reaction_fx, reaction_fy;
@@ -118,13 +126,14 @@ struct RunAnalysis {
   std::vector<std::string> figures;  // stems (without .png/.svg) relative to dir
 };
 
+
 // Analyses one saved run and writes <run>/analysis/summary.json (and the figures when
-// `figures`).  Throws InputError when the folder does not hold a finished run.  grain_m > 0
-// sets the analysis's lengths from that grain instead of the run's largest disk (`scarp
-// analyze --grain-m`: runs of other disk sizes measured at one resolution).
+// `figures`).  Throws InputError when the folder does not hold a finished run.  The overrides
+// measure a run another way: at another grain's resolution (runs of other disk sizes at one
+// resolution), or the slip across the band over another window (how much a result owes to it).
 RunAnalysis analyze_fault_run(const ExperimentConfig& c, const std::string& run_dir,
                               bool figures, const StageContext* ctx = nullptr,
-                              double grain_m = 0);
+                              const AnalysisOverrides& o = {});
 
 struct StudyAnalysis {
   std::vector<RunAnalysis> runs;     // ascending g-level

@@ -202,7 +202,15 @@ TEST_F(BadInput, BadMeasuredDataIsRefusedBeforeAnyStage) {
   // --grain-m: one fault run's lengths, a positive length
   write("exp.toml", "name = \"x\"\n");
   r = run("analyze " + quote(exp.string()) + " --grain-m 0.003");
-  expect_one_line_error(r, {"--grain-m applies to one fault run folder"});
+  expect_one_line_error(r, {"--grain-m, --slip-half-window-m and --slip-end-fraction apply to one fault run folder"});
+  r = run("analyze " + quote(exp.string()) + " --slip-half-window-m 0.07");
+  expect_one_line_error(r, {"apply to one fault run folder"});
+  r = run("analyze " + quote(exp.string()) + " --slip-end-fraction 0.5");
+  expect_one_line_error(r, {"--slip-end-fraction", "'0.5' must be in (0, 0.5)"});
+  r = run("analyze " + quote(exp.string()) + " --slip-end-fraction 0");
+  expect_one_line_error(r, {"--slip-end-fraction", "'0' must be in (0, 0.5)"});
+  r = run("analyze " + quote(exp.string()) + " --slip-half-window-m -0.1");
+  expect_one_line_error(r, {"--slip-half-window-m", "'-0.1' must be > 0"});
   // numeric options out of range: one short line naming the option and the bound
   r = run("analyze " + quote(exp.string()) + " --grain-m -1");
   expect_one_line_error(r, {"--grain-m", "'-1' must be > 0"});

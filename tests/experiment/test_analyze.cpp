@@ -80,7 +80,7 @@ TEST(Analyze, RunSummaryHasTheDocumentedKeys) {
   EXPECT_FALSE(a.grain_given);
   EXPECT_DOUBLE_EQ(a.windows.metrics.smoothing_half_width_m, 3.36 * dmax);
   EXPECT_NE(js.find("\"grain_from\": \"the largest disk diameter\""), std::string::npos);
-  const RunAnalysis g = analyze_fault_run(cr, dir, false, nullptr, 2.5 * dmax);
+  const RunAnalysis g = analyze_fault_run(cr, dir, false, nullptr, {.grain_m = 2.5 * dmax});
   EXPECT_TRUE(g.grain_given);
   EXPECT_EQ(g.grain_m, 2.5 * dmax);
   EXPECT_DOUBLE_EQ(g.windows.metrics.smoothing_half_width_m, 3.36 * 2.5 * dmax);
@@ -89,6 +89,18 @@ TEST(Analyze, RunSummaryHasTheDocumentedKeys) {
   const std::string jg = read_file(dir + "/analysis/summary.json");
   EXPECT_NE(jg.find("\"grain_from\": \"scarp analyze --grain-m\""), std::string::npos);
   EXPECT_NE(jg.find("\"grain_mm\""), std::string::npos);
+  // the slip across the band over the window given (scarp analyze --slip-half-window-m,
+  // --slip-end-fraction), else half the bed's height and its outer quarters
+  EXPECT_DOUBLE_EQ(a.band_slip.half_window_m, 0.5 * cr.specimen.height_m);
+  EXPECT_DOUBLE_EQ(a.band_slip.end_fraction, 0.25);
+  const RunAnalysis s = analyze_fault_run(cr, dir, false, nullptr,
+                                          {.slip_half_window_m = 0.03, .slip_end_fraction = 0.3});
+  EXPECT_DOUBLE_EQ(s.band_slip.half_window_m, 0.03);
+  EXPECT_DOUBLE_EQ(s.band_slip.end_fraction, 0.3);
+  EXPECT_EQ(s.grain_m, dmax);  // the other lengths stay the run's
+  const std::string js2 = read_file(dir + "/analysis/summary.json");
+  EXPECT_NE(js2.find("\"window_from\": \"scarp analyze --slip-half-window-m / --slip-end-fraction\""), std::string::npos);
+  EXPECT_NE(js2.find("\"half_window_mm\": 30"), std::string::npos);
 }
 
 TEST(Analyze, StudyAnalysisReportAndMeasuredProfiles) {
