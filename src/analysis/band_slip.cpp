@@ -2,25 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 namespace scarp::analysis {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double median_abs_deviation(const std::vector<double>& v, double about) {
   std::vector<double> d;
   d.reserve(v.size());
   for (const double e : v) d.push_back(std::fabs(e - about));
-  return median(std::move(d));
+  return median(d);  // profile.h
 }
 
 }  // namespace

@@ -12,33 +12,30 @@
 
 namespace scarp::cli {
 
-// A finite number above lo (or at it, when `or_equal`).
-inline CLI::Validator number_above(double lo, bool or_equal) {
-  const std::string bound = fmt::format("{} {:g}", or_equal ? ">=" : ">", lo);
+// A validator of finite numbers for which `ok` holds, the bound named in its message.
+template <class Ok>
+CLI::Validator finite_number(std::string bound, Ok ok) {
   return CLI::Validator(
-      [lo, or_equal, bound](std::string& s) -> std::string {
+      [ok, bound](std::string& s) -> std::string {
         // (strtod, not stod: stod throws on a subnormal such as 5e-324, which is a number)
         char* end = nullptr;
         const double v = std::strtod(s.c_str(), &end);
         if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "'" + s + "' is not a finite number";
-        if (or_equal ? v >= lo : v > lo) return "";
+        if (ok(v)) return "";
         return "'" + s + "' must be " + bound;
       },
       "NUMBER " + bound);
 }
 
+// A finite number above lo (or at it, when `or_equal`).
+inline CLI::Validator number_above(double lo, bool or_equal) {
+  return finite_number(fmt::format("{} {:g}", or_equal ? ">=" : ">", lo),
+                       [lo, or_equal](double v) { return or_equal ? v >= lo : v > lo; });
+}
+
 // A finite number strictly between lo and hi.
 inline CLI::Validator open_interval(double lo, double hi) {
-  const std::string bound = fmt::format("in ({:g}, {:g})", lo, hi);
-  return CLI::Validator(
-      [lo, hi, bound](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return "'" + s + "' is not a finite number";
-        if (v > lo && v < hi) return "";
-        return "'" + s + "' must be " + bound;
-      },
-      "NUMBER " + bound);
+  return finite_number(fmt::format("in ({:g}, {:g})", lo, hi), [lo, hi](double v) { return v > lo && v < hi; });
 }
 
 inline CLI::Validator positive() { return number_above(0.0, false); }

@@ -55,7 +55,7 @@ SettleResult settle(World& w, const SettleOptions& o, const StageContext& ctx,
   if (o.check_every <= 0) throw std::invalid_argument("settle: check_every must be > 0");
   const long start = w.step_count();
   const long rebuilds0 = w.rebuild_count();
-  const double t_start = wall_seconds();
+  const double t_start = ctx.profile ? wall_seconds() : 0.0;
   GuardHistory hist;
   for (;;) {
     const long s = w.step_count();
