@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# The study's stages against the engine's benchmark, in one sitting on one machine (issue 14's
+# acceptance): `scarp bench` on 1 and 2 threads before and after; the whole study from nothing
+# (examples/full-study.toml) on 2 threads with --profile, timed; on 1 thread, from that run's
+# beds, consolidation, the 80 g run and the 1 g run's first 10 mm of throw; then `scarp bench`
+# on 1 and 2 threads beside a busy shell loop that loads one core. Prints each stage's
+# particle-steps/s and its share of the bench at the same thread count (the range against the
+# bench before and after), and the loaded pair.
+#   bench/stages.sh [folder]        (default: a new temporary folder; ~45 min on 2 free cores)
+# SCARP_STAGES_EXAMPLE=examples/default.toml tries the script on the small example (minutes).
+# Run it alone: another process on the machine makes every ratio below meaningless.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-$(mktemp -d)}
+mkdir -p "$out"
+example=${SCARP_STAGES_EXAMPLE:-examples/full-study.toml}
+scripts/setup.sh release >&2
+bin="$out/scarp"  # a copy: a rebuild while this runs must not change the binary under it
+cp build/release/scarp "$bin"
+echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); commit $(git rev-parse --short HEAD); folder $out"
+
+bench() {  # threads file
+  "$bin" bench --threads "$1" --json > "$2"
+}
+rate() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_s'])" "$1"; }
+
+for t in 1 2; do bench "$t" "$out/bench-pre-$t.json"; done
+echo "bench before: 1 thread $(rate "$out/bench-pre-1.json"), 2 threads $(rate "$out/bench-pre-2.json") particle-steps/s"
+
+# the whole study from nothing, 2 threads
+rm -rf "$out/study"
+start=$(date +%s.%N)
+"$bin" run "$example" --out "$out/study" --threads 2 --profile --quiet > "$out/study.log" 2>&1
+study_s=$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$start" "$(date +%s.%N)")
+echo "full study from nothing, 2 threads: $(python3 -c "import sys; s = float(sys.argv[1]); print(f'{int(s // 60)} min {s % 60:.0f} s')" "$study_s")"
+
+# 1 thread, from the study's beds (new folders: the stages run again, not resumed)
+rm -rf "$out/one" "$out/one-10mm"
+"$bin" consolidate "$example" --out "$out/one" --specimen "$out/study/generate/specimen.scarp" --threads 1 --profile --quiet > "$out/one.log" 2>&1
+"$bin" fault "$example" --out "$out/one" --g 80 --specimen "$out/study/consolidate/specimen_80g.scarp" \
+  --threads 1 --profile --quiet >> "$out/one.log" 2>&1
+python3 - "$example" "$out/first10mm.toml" <<'PY'
+import re, sys
+# the example's fault section with the throw 10 mm and one snapshot there
+text = [l for l in open(sys.argv[1]).read().splitlines() if not re.match(r'\s*snapshot_throws_m\s*=', l)]
+out = []
+for l in text:
+    if re.match(r'\s*throw_m\s*=', l):
+        l = 'throw_m = 0.010\nsnapshot_throws_m = [0.010]'
+    out.append(l)
+open(sys.argv[2], 'w').write('\n'.join(out) + '\n')
+PY
+"$bin" fault "$out/first10mm.toml" --out "$out/one-10mm" --g 1 --specimen "$out/study/consolidate/specimen_1g.scarp" \
+  --threads 1 --profile --quiet >> "$out/one.log" 2>&1
+
+for t in 1 2; do bench "$t" "$out/bench-post-$t.json"; done
+echo "bench after: 1 thread $(rate "$out/bench-post-1.json"), 2 threads $(rate "$out/bench-post-2.json") particle-steps/s"
+
+# one core loaded by a shell loop (killed by its process id), the pair interleaved three times
+( while :; do :; done ) &
+load=$!
+trap 'kill $load 2>/dev/null || true' EXIT
+for k in 1 2 3; do
+  bench 1 "$out/loaded-1-$k.json"
+  bench 2 "$out/loaded-2-$k.json"
+done
+kill $load
+trap - EXIT
+
+python3 - "$out" <<'PY'
+import json, os, re, sys
+out = sys.argv[1]
+def rate(f):
+    return json.load(open(os.path.join(out, f)))['particle_steps_per_s']
+bench = {t: (rate(f'bench-pre-{t}.json'), rate(f'bench-post-{t}.json')) for t in (1, 2)}
+def stage(folder):
+    prof = open(os.path.join(folder, 'profile.txt')).read()
+    wall = float(re.search(r'profile of \S+: ([0-9.]+) s wall', prof).group(1))
+    steps = int(re.search(r'^\s*steps\s+(\d+)', prof, re.M).group(1))
+    disks = json.load(open(os.path.join(folder, 'summary.json')))['disks']
+    return wall, steps, disks
+rows = [('consolidate 1 -> 80 g', 'study/consolidate', 2), ('fault at 1 g', 'study/fault-1g', 2),
+        ('fault at 40 g', 'study/fault-40g', 2), ('fault at 80 g', 'study/fault-80g', 2),
+        ('consolidate 1 -> 80 g', 'one/consolidate', 1), ('fault at 80 g', 'one/fault-80g', 1),
+        ('fault at 1 g, first 10 mm', 'one-10mm/fault-1g', 1)]
+print(f"{'stage':28s} {'threads':>7s} {'steps':>9s} {'wall s':>8s} {'p-steps/s':>10s}  share of the bench (before, after)")
+worst = 9.0
+for name, folder, t in rows:
+    if not os.path.exists(os.path.join(out, folder, 'profile.txt')):
+        print(f"{name:28s} {t:7d}  not run by this example")
+        continue
+    wall, steps, disks = stage(os.path.join(out, folder))
+    r = disks * steps / wall
+    lo, hi = (r / b for b in bench[t])
+    worst = min(worst, lo, hi)
+    print(f"{name:28s} {t:7d} {steps:9d} {wall:8.1f} {r:10.3e}  {lo:.2f}, {hi:.2f}")
+wall, steps, _ = stage(os.path.join(out, 'study/generate'))
+print(f"{'generate (the deposit)':28s} {2:7d} {steps:9d} {wall:8.1f}")
+print(f"lowest share: {worst:.2f}  (target >= 0.85)")
+l1 = [rate(f'loaded-1-{k}.json') for k in (1, 2, 3)]
+l2 = [rate(f'loaded-2-{k}.json') for k in (1, 2, 3)]
+print('one core loaded, 1 thread:  ' + ' '.join(f'{x:.3e}' for x in l1))
+print('one core loaded, 2 threads: ' + ' '.join(f'{x:.3e}' for x in l2))
+m1, m2 = sum(l1) / 3, sum(l2) / 3
+print(f"loaded: 2 threads / 1 thread {m2 / m1:.2f} (means; run by run "
+      + ' '.join(f'{b / a:.2f}' for a, b in zip(l1, l2)) + ')  (target >= 1)')
+PY
