@@ -99,6 +99,10 @@ if(SCARP_BUILD_TESTS)
                    FIXTURES_REQUIRED scarp_test_cache)
     endif()
   endforeach()
+  # The fidelity study's Python helpers (examples/fidelity), on constructed sweeps.
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME examples_paired COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/examples/test_paired.py)
+  set_tests_properties(examples_paired PROPERTIES TIMEOUT 120)
   # Tests that need the machine to themselves (a deliberately loaded core): one binary each,
   # run alone.
   file(GLOB _ssrc CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/serial/*.cpp)

@@ -3,6 +3,7 @@
 
     paired.py A/sweep/members.csv METRIC_A B/sweep/members.csv METRIC_B [--sign +1|-1]
     paired.py --within METRIC_A METRIC_B A/sweep/members.csv [B/sweep/members.csv ...] [--sign +1|-1]
+    ... [--plan D1,D2,...]
 
 prints, for the seeds finished in both, the mean of METRIC_A(seed) - METRIC_B(seed), its
 sample standard deviation and its 95 % interval (Student t, n - 1 degrees of freedom), and
@@ -12,6 +13,11 @@ contains zero) or 'not judged' (fewer than two pairs) -- the rule of scarp's own
 With --within, each member's METRIC_A - METRIC_B (two g-levels of one bed) over the members of
 every sweep named, pooled: the beds of several sweeps as one sample (docs/fidelity.md pools the
 disk-size series this way, on the measured ground that its sizes give the same values).
+With --plan, the planning figure for each true trend D (the metric's unit): how many paired
+beds a sweep needs so that a trend of D is resolved (its 95 % interval excludes zero) with
+80 % probability, were the pairs' standard deviation this sample's -- the smallest n with
+(t(0.975, n - 1) + t(0.80, n - 1)) sd / sqrt(n) <= D. It is an estimate: the sample's sd is
+itself uncertain (a sample of 15 puts the true sd within about -27 % / +58 % of it).
 """
 import csv
 import math
@@ -22,6 +28,22 @@ import sys
 T975 = [12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281,
         2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860,
         2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423]
+# t(0.80, dof), dof = 1..30, and the normal quantiles used beyond the tables
+T80 = [1.3764, 1.0607, 0.9785, 0.9410, 0.9195, 0.9057, 0.8960, 0.8889, 0.8834, 0.8791,
+       0.8755, 0.8726, 0.8702, 0.8681, 0.8662, 0.8647, 0.8633, 0.8620, 0.8610, 0.8600,
+       0.8591, 0.8583, 0.8575, 0.8569, 0.8562, 0.8557, 0.8551, 0.8546, 0.8542, 0.8538]
+Z975, Z80 = 1.9600, 0.8416
+
+
+def beds_needed(sd, trend):
+    """The smallest n >= 2 whose paired sample resolves a true trend with 80 % probability."""
+    if trend <= 0:
+        raise ValueError("a planned trend must be > 0")
+    for n in range(2, 100001):
+        t975, t80 = (T975[n - 2], T80[n - 2]) if n - 1 <= len(T975) else (Z975, Z80)
+        if (t975 + t80) * sd / math.sqrt(n) <= trend:
+            return n
+    return None
 
 
 def column(path, metric, by_member=False):
@@ -47,6 +69,16 @@ def sweep_name(path):
 
 def main(argv):
     sign = +1
+    plan = []
+    if "--plan" in argv:
+        k = argv.index("--plan")
+        try:
+            plan = [float(x) for x in argv[k + 1].split(",")]
+        except (IndexError, ValueError):
+            sys.exit("--plan: give trends as D1,D2,... (numbers > 0)")
+        if not plan or any(not (x > 0) or math.isinf(x) for x in plan):
+            sys.exit("--plan: every trend must be a finite number > 0")
+        del argv[k:k + 2]
     if "--sign" in argv:
         k = argv.index("--sign")
         sign = int(argv[k + 1])
@@ -87,6 +119,13 @@ def main(argv):
     else:
         order = "unresolved"
     print(f"mean {mean:.4g}, sd {sd:.4g}, 95 % interval [{lo:.4g}, {hi:.4g}]: {order} (expected sign {sign:+d})")
+    for trend in plan:
+        need = beds_needed(sd, trend)
+        print(f"plan: a true trend of {trend:g} is resolved with 80 % probability by "
+              + (f"{need} paired beds" if need else "more than 100 000 paired beds") + f" (at sd {sd:.4g})")
+    if plan:
+        five = (T975[3] + T80[3]) * sd / math.sqrt(5)
+        print(f"plan: five paired beds resolve, with 80 % probability, a true trend of {five:.3g} or more")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""examples/fidelity/paired.py on constructed sweeps: the paired interval, the pooling of
+--within, and the --plan figure, against hand-worked answers and a Monte Carlo of the rule it
+plans for (normal pairs, the Student-t interval)."""
+import csv
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, "..", "..", "examples", "fidelity", "paired.py")
+sys.dont_write_bytecode = True  # no __pycache__ beside the example
+sys.path.insert(0, os.path.dirname(SCRIPT))
+import paired  # noqa: E402
+
+
+def write_sweep(root, name, rows):
+    """root/name/sweep/members.csv with columns seed, status, group, a_1g, a_80g."""
+    path = os.path.join(root, name, "sweep", "members.csv")
+    os.makedirs(os.path.dirname(path))
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["member", "group", "seed", "status", "a_1g", "a_80g"])
+        for k, (seed, status, a1, a80) in enumerate(rows):
+            w.writerow([k, 0, seed, status, a1, a80])
+    return path
+
+
+def run(*args):
+    p = subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True)
+    return p.returncode, p.stdout + p.stderr
+
+
+class Paired(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        # differences 1 g - 80 g: 1, 2, 3 in one sweep, 4, 5 in another; a failed member and
+        # a missing value are left out
+        self.a = write_sweep(self.tmp.name, "A", [(1, "done", 11, 10), (2, "done", 12, 10),
+                                                  (3, "done", 13, 10), (4, "failed", 99, 0),
+                                                  (5, "done", "", 10)])
+        self.b = write_sweep(self.tmp.name, "B", [(1, "done", 24, 20), (2, "done", 25, 20)])
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_within_pools_the_beds_and_gives_the_t_interval(self):
+        rc, out = run("--within", "a_1g", "a_80g", self.a, self.b)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("over 5 beds", out)
+        # mean 3, sd sqrt(2.5) = 1.581, half-width t(0.975, 4) sd / sqrt(5) = 1.963
+        self.assertIn("mean 3, sd 1.581, 95 % interval [1.037, 4.963]: expected", out)
+
+    def test_a_sweep_named_twice_is_refused(self):
+        rc, out = run("--within", "a_1g", "a_80g", self.a, self.a)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("named twice", out)
+
+    def test_plan_gives_the_hand_worked_counts(self):
+        rc, out = run("--within", "a_1g", "a_80g", self.a, self.b, "--plan", "2,2.63")
+        self.assertEqual(rc, 0, out)
+        # (t975 + t80) sd / sqrt(n): n = 7 gives 2.004 > 2, n = 8 gives 1.823; n = 5 gives 2.629
+        self.assertIn("a true trend of 2 is resolved with 80 % probability by 8 paired beds", out)
+        self.assertIn("a true trend of 2.63 is resolved with 80 % probability by 5 paired beds", out)
+        self.assertIn("five paired beds resolve, with 80 % probability, a true trend of 2.63 or more", out)
+
+    def test_bad_plans_are_refused_in_one_line(self):
+        for bad in ("0", "-1", "x", "inf", "1,,2"):
+            rc, out = run("--within", "a_1g", "a_80g", self.a, "--plan", bad)
+            self.assertNotEqual(rc, 0, bad)
+            self.assertEqual(len(out.strip().splitlines()), 1, out)
+            self.assertIn("--plan", out)
+        rc, out = run("--within", "a_1g", "a_80g", self.a, "--plan")
+        self.assertNotEqual(rc, 0)
+
+    def test_the_planned_count_has_the_power_it_claims(self):
+        # Monte Carlo of the rule planned for: n normal pairs of mean 1 and sd 1, resolved when
+        # the 95 % t interval excludes zero. The planned n must reach 80 % (to the simulation's
+        # error, 0.3 %); one pair fewer must not. (The exact noncentral-t power is 0.803 at
+        # n = 10 and 0.754 at n = 9.)
+        n = paired.beds_needed(1.0, 1.0)
+        self.assertEqual(n, 10)
+        rng = random.Random(20261221)
+
+        def power(m, trials=20000):
+            hits = 0
+            t975 = paired.T975[m - 2]
+            for _ in range(trials):
+                d = [rng.gauss(1.0, 1.0) for _ in range(m)]
+                mean = sum(d) / m
+                sd = math.sqrt(sum((x - mean) ** 2 for x in d) / (m - 1))
+                hits += mean - t975 * sd / math.sqrt(m) > 0
+            return hits / trials
+
+        self.assertGreater(power(n), 0.79)
+        self.assertLess(power(n - 1), 0.78)
+
+    def test_beyond_the_tables_the_normal_quantiles(self):
+        # sd 10, trend 1: about ((1.96 + 0.84) 10 / 1)^2 = 785 pairs
+        n = paired.beds_needed(10.0, 1.0)
+        self.assertEqual(n, math.ceil(((paired.Z975 + paired.Z80) * 10.0) ** 2))
+
+
+if __name__ == "__main__":
+    unittest.main()
