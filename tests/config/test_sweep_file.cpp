@@ -5,6 +5,7 @@
 #include "config/experiment_toml.h"
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -234,6 +235,46 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   EXPECT_EQ(dip.members[0].config.fault.dip_deg, 45);
   EXPECT_EQ(dip.members[8].config.fault.dip_deg, 75);
   EXPECT_EQ(dip.members[8].config.fault.g_levels, (std::vector<double>{80}));
+}
+
+// Factor 7's disk-size series (docs/fidelity.md): each sweep scales every radius by one factor
+// and keeps the rest of the baseline, so a typo in one file would make it another experiment.
+TEST(SweepFile, TheDiskSizeSeriesScalesTheDisksAndNothingElse) {
+  const fs::path ex = fs::path(SCARP_SOURCE_DIR) / "examples";
+  const SweepConfig base = load_sweep((ex / "fidelity/baseline.toml").string(), "/tmp/unused");
+  const SpecimenConfig& b = base.base.specimen;
+  const struct { const char* file; double scale; std::size_t seeds; } series[] = {
+      {"fidelity/disks-0.5x.toml", 0.5, 3}, {"fidelity/disks-0.71x.toml", 1.0 / std::sqrt(2.0), 3},
+      {"fidelity/disks-1.4x.toml", std::sqrt(2.0), 5}, {"fidelity/disks-2x.toml", 2.0, 5}};
+  for (const auto& e : series) {
+    SCOPED_TRACE(e.file);
+    const SweepConfig s = load_sweep((ex / e.file).string(), "/tmp/unused");
+    ASSERT_EQ(s.members.size(), e.seeds);
+    for (std::size_t k = 0; k < s.members.size(); ++k) {
+      const ExperimentConfig& c = s.members[k].config;
+      const SpecimenConfig& p = c.specimen;
+      EXPECT_EQ(s.members[k].seed, base.members[k].seed);  // paired with the baseline's beds
+      ASSERT_EQ(p.radii_m.size(), b.radii_m.size());
+      for (std::size_t r = 0; r < p.radii_m.size(); ++r)  // every size, to the files' 4 digits
+        EXPECT_NEAR(p.radii_m[r] / b.radii_m[r], e.scale, 2e-3 * e.scale) << "radius " << r;
+      EXPECT_EQ(p.count_fractions, b.count_fractions);
+      EXPECT_EQ(p.density_kg_m3, b.density_kg_m3);
+      // the same solid area per layer (the count goes as 1 / scale^2), to the nearest disk
+      EXPECT_NEAR(static_cast<double>(p.disks_per_layer), b.disks_per_layer / (e.scale * e.scale), 0.5 + 1e-9);
+      EXPECT_EQ(p.layers, b.layers);
+      EXPECT_EQ(p.layer_thickness_m, b.layer_thickness_m);
+      EXPECT_EQ(p.box_left_m, b.box_left_m);
+      EXPECT_EQ(p.box_right_m, b.box_right_m);
+      // the Eq. 13 depth floor is D50 (the largest disks, three quarters of the count)
+      EXPECT_NEAR(c.contact.depth_floor_m, 2.0 * p.radii_m[0], 2e-3 * p.radii_m[0]);  // 3 digits
+      // a marker layer one to one and a half of the largest disks thick
+      EXPECT_GE(p.marker_thickness_m, 2.0 * p.radii_m[0] * 0.999);
+      EXPECT_LE(p.marker_thickness_m, 3.0 * p.radii_m[0] * 1.01);
+      EXPECT_EQ(c.fault.g_levels, (std::vector<double>{1, 80}));
+      EXPECT_EQ(c.fault.speed_m_s, base.members[k].config.fault.speed_m_s);
+      EXPECT_EQ(c.contact.kn0_N_m, base.members[k].config.contact.kn0_N_m);
+    }
+  }
 }
 
 TEST(SweepFile, ValuesAreNamedInTheirShortestExactForm) {
