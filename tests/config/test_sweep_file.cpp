@@ -275,6 +275,20 @@ TEST(SweepFile, TheDiskSizeSeriesScalesTheDisksAndNothingElse) {
       EXPECT_EQ(c.contact.kn0_N_m, base.members[k].config.contact.kn0_N_m);
     }
   }
+  // factor 1 on the series: kappa held at 80 g on the 1.41x and 2x disks' own beds
+  for (const char* size : {"1.4x", "2x"}) {
+    SCOPED_TRACE(size);
+    const SweepConfig disks = load_sweep((ex / (std::string("fidelity/disks-") + size + ".toml")).string(), "/tmp/unused");
+    const SweepConfig kappa = load_sweep((ex / (std::string("fidelity/kappa-") + size + ".toml")).string(), "/tmp/unused");
+    ASSERT_EQ(kappa.members.size(), disks.members.size());
+    for (std::size_t k = 0; k < kappa.members.size(); ++k) {
+      EXPECT_EQ(kappa.members[k].seed, disks.members[k].seed);
+      EXPECT_EQ(stage_fingerprint(kappa.members[k].config, Stage::Consolidate),
+                stage_fingerprint(disks.members[k].config, Stage::Consolidate));
+      EXPECT_EQ(kappa.members[k].config.fault.kappa_as_at_g, 1.0);
+      EXPECT_EQ(kappa.members[k].config.fault.g_levels, (std::vector<double>{80}));
+    }
+  }
 }
 
 TEST(SweepFile, ValuesAreNamedInTheirShortestExactForm) {
