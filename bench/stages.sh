@@ -6,13 +6,14 @@
 # on 1 and 2 threads beside a busy shell loop that loads one core. Prints each stage's
 # particle-steps/s and its share of the bench at the same thread count (the range against the
 # bench before and after), and the loaded pair.
-#   bench/stages.sh [folder]        (default: a new temporary folder; ~45 min on 2 free cores)
+#   bench/stages.sh [folder]        (default: a new temporary folder; ~30 min on 2 free cores)
 # SCARP_STAGES_EXAMPLE=examples/default.toml tries the script on the small example (minutes).
 # Run it alone: another process on the machine makes every ratio below meaningless.
 set -euo pipefail
-cd "$(dirname "$0")/.."
 out=${1:-$(mktemp -d)}
 mkdir -p "$out"
+out=$(cd "$out" && pwd)  # the caller's relative folder, before the cd below
+cd "$(dirname "$0")/.."
 example=${SCARP_STAGES_EXAMPLE:-examples/full-study.toml}
 scripts/setup.sh release >&2
 bin="$out/scarp"  # a copy: a rebuild while this runs must not change the binary under it
@@ -25,14 +26,15 @@ bench() {  # threads file
 rate() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_s'])" "$1"; }
 
 for t in 1 2; do bench "$t" "$out/bench-pre-$t.json"; done
-echo "bench before: 1 thread $(rate "$out/bench-pre-1.json"), 2 threads $(rate "$out/bench-pre-2.json") particle-steps/s"
+r1=$(rate "$out/bench-pre-1.json"); r2=$(rate "$out/bench-pre-2.json")  # (set -e sees a failure here)
+echo "bench before: 1 thread $r1, 2 threads $r2 particle-steps/s"
 
 # the whole study from nothing, 2 threads
 rm -rf "$out/study"
 start=$(date +%s.%N)
 "$bin" run "$example" --out "$out/study" --threads 2 --profile --quiet > "$out/study.log" 2>&1
-study_s=$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$start" "$(date +%s.%N)")
-echo "full study from nothing, 2 threads: $(python3 -c "import sys; s = float(sys.argv[1]); print(f'{int(s // 60)} min {s % 60:.0f} s')" "$study_s")"
+study=$(python3 -c "import sys; s = float(sys.argv[2]) - float(sys.argv[1]); print(f'{int(s // 60)} min {s % 60:.0f} s')" "$start" "$(date +%s.%N)")
+echo "full study from nothing, 2 threads: $study"
 
 # 1 thread, from the study's beds (new folders: the stages run again, not resumed)
 rm -rf "$out/one" "$out/one-10mm"
@@ -41,22 +43,32 @@ rm -rf "$out/one" "$out/one-10mm"
   --threads 1 --profile --quiet >> "$out/one.log" 2>&1
 python3 - "$example" "$out/first10mm.toml" <<'PY'
 import re, sys
-# the example's fault section with the throw 10 mm and one snapshot there
-text = [l for l in open(sys.argv[1]).read().splitlines() if not re.match(r'\s*snapshot_throws_m\s*=', l)]
-out = []
-for l in text:
-    if re.match(r'\s*throw_m\s*=', l):
-        l = 'throw_m = 0.010\nsnapshot_throws_m = [0.010]'
+# the example's [fault] section with the throw 10 mm and one snapshot there (single-line keys)
+lines, out, section, done = open(sys.argv[1]).read().splitlines(), [], "", False
+for l in lines:
+    m = re.match(r'\s*\[([^\]]+)\]', l)
+    if m:
+        section = m.group(1).strip()
+    if section == "fault" and re.match(r'\s*snapshot_throws_m\s*=', l):
+        if "]" not in l:
+            sys.exit(f"{sys.argv[1]}: fault.snapshot_throws_m spans lines; write it on one line")
+        continue
+    if section == "fault" and re.match(r'\s*throw_m\s*=', l):
+        l, done = "throw_m = 0.010\nsnapshot_throws_m = [0.010]", True
     out.append(l)
-open(sys.argv[2], 'w').write('\n'.join(out) + '\n')
+if not done:
+    sys.exit(f"{sys.argv[1]}: no fault.throw_m line to shorten")
+open(sys.argv[2], "w").write("\n".join(out) + "\n")
 PY
 "$bin" fault "$out/first10mm.toml" --out "$out/one-10mm" --g 1 --specimen "$out/study/consolidate/specimen_1g.scarp" \
   --threads 1 --profile --quiet >> "$out/one.log" 2>&1
 
 for t in 1 2; do bench "$t" "$out/bench-post-$t.json"; done
-echo "bench after: 1 thread $(rate "$out/bench-post-1.json"), 2 threads $(rate "$out/bench-post-2.json") particle-steps/s"
+r1=$(rate "$out/bench-post-1.json"); r2=$(rate "$out/bench-post-2.json")
+echo "bench after: 1 thread $r1, 2 threads $r2 particle-steps/s"
 
-# one core loaded by a shell loop (killed by its process id), the pair interleaved three times
+# one core loaded by a shell loop (killed by its process id), the pair interleaved three times;
+# a 2-thread run may fall back to one thread (the governor: threads_in_use, thread_switches)
 ( while :; do :; done ) &
 load=$!
 trap 'kill $load 2>/dev/null || true' EXIT
@@ -104,4 +116,8 @@ print('one core loaded, 2 threads: ' + ' '.join(f'{x:.3e}' for x in l2))
 m1, m2 = sum(l1) / 3, sum(l2) / 3
 print(f"loaded: 2 threads / 1 thread {m2 / m1:.2f} (means; run by run "
       + ' '.join(f'{b / a:.2f}' for a, b in zip(l1, l2)) + ')  (target >= 1)')
+for k in (1, 2, 3):
+    d = json.load(open(os.path.join(out, f'loaded-2-{k}.json')))
+    print(f"loaded 2-thread run {k}: threads in use at the end {d.get('threads_in_use')}, "
+          f"switches {d.get('thread_switches')}, probes {d.get('thread_probes')}")
 PY

@@ -28,19 +28,31 @@ import sys
 T975 = [12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281,
         2.2010, 2.1788, 2.1604, 2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860,
         2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555, 2.0518, 2.0484, 2.0452, 2.0423]
-# t(0.80, dof), dof = 1..30, and the normal quantiles used beyond the tables
+# t(0.80, dof), dof = 1..30; beyond the tables t_quantile() from the normal quantiles
 T80 = [1.3764, 1.0607, 0.9785, 0.9410, 0.9195, 0.9057, 0.8960, 0.8889, 0.8834, 0.8791,
        0.8755, 0.8726, 0.8702, 0.8681, 0.8662, 0.8647, 0.8633, 0.8620, 0.8610, 0.8600,
        0.8591, 0.8583, 0.8575, 0.8569, 0.8562, 0.8557, 0.8551, 0.8546, 0.8542, 0.8538]
-Z975, Z80 = 1.9600, 0.8416
+Z975, Z80 = 1.959963985, 0.841621234
+
+
+def t_quantile(z, dof):
+    """Student's t quantile from the normal one z beyond the tables (dof > 30): the
+    Cornish-Fisher expansion to 1/dof^3, within 2e-6 of the exact value there."""
+    g1 = (z ** 3 + z) / 4
+    g2 = (5 * z ** 5 + 16 * z ** 3 + 3 * z) / 96
+    g3 = (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / 384
+    return z + g1 / dof + g2 / dof ** 2 + g3 / dof ** 3
 
 
 def beds_needed(sd, trend):
     """The smallest n >= 2 whose paired sample resolves a true trend with 80 % probability."""
     if trend <= 0:
         raise ValueError("a planned trend must be > 0")
-    for n in range(2, 100001):
-        t975, t80 = (T975[n - 2], T80[n - 2]) if n - 1 <= len(T975) else (Z975, Z80)
+    for n in range(2, 1000001):
+        if n - 1 <= len(T975):
+            t975, t80 = T975[n - 2], T80[n - 2]
+        else:
+            t975, t80 = t_quantile(Z975, n - 1), t_quantile(Z80, n - 1)
         if (t975 + t80) * sd / math.sqrt(n) <= trend:
             return n
     return None
@@ -122,7 +134,7 @@ def main(argv):
     for trend in plan:
         need = beds_needed(sd, trend)
         print(f"plan: a true trend of {trend:g} is resolved with 80 % probability by "
-              + (f"{need} paired beds" if need else "more than 100 000 paired beds") + f" (at sd {sd:.4g})")
+              + (f"{need} paired beds" if need else "more than a million paired beds") + f" (at sd {sd:.4g})")
     if plan:
         five = (T975[3] + T80[3]) * sd / math.sqrt(5)
         print(f"plan: five paired beds resolve, with 80 % probability, a true trend of {five:.3g} or more")

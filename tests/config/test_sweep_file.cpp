@@ -237,8 +237,10 @@ TEST(SweepFile, TheExamplesLoadAndExpand) {
   EXPECT_EQ(dip.members[8].config.fault.g_levels, (std::vector<double>{80}));
 }
 
-// Factor 7's disk-size series (docs/fidelity.md): each sweep scales every radius by one factor
-// and keeps the rest of the baseline, so a typo in one file would make it another experiment.
+// Factor 7's disk-size series (docs/fidelity.md): each sweep scales every radius by one factor,
+// with the disks per layer, the depth floor and the marker thickness following, and changes
+// nothing else (with those keys put back, every stage's fingerprint is the baseline's), so a
+// typo in one file would make it another experiment.
 TEST(SweepFile, TheDiskSizeSeriesScalesTheDisksAndNothingElse) {
   const fs::path ex = fs::path(SCARP_SOURCE_DIR) / "examples";
   const SweepConfig base = load_sweep((ex / "fidelity/baseline.toml").string(), "/tmp/unused");
@@ -255,24 +257,27 @@ TEST(SweepFile, TheDiskSizeSeriesScalesTheDisksAndNothingElse) {
       const SpecimenConfig& p = c.specimen;
       EXPECT_EQ(s.members[k].seed, base.members[k].seed);  // paired with the baseline's beds
       ASSERT_EQ(p.radii_m.size(), b.radii_m.size());
-      for (std::size_t r = 0; r < p.radii_m.size(); ++r)  // every size, to the files' 4 digits
+      for (std::size_t r = 0; r < p.radii_m.size(); ++r)  // every size (the files round to 0.1 %)
         EXPECT_NEAR(p.radii_m[r] / b.radii_m[r], e.scale, 2e-3 * e.scale) << "radius " << r;
-      EXPECT_EQ(p.count_fractions, b.count_fractions);
-      EXPECT_EQ(p.density_kg_m3, b.density_kg_m3);
       // the same solid area per layer (the count goes as 1 / scale^2), to the nearest disk
       EXPECT_NEAR(static_cast<double>(p.disks_per_layer), b.disks_per_layer / (e.scale * e.scale), 0.5 + 1e-9);
-      EXPECT_EQ(p.layers, b.layers);
-      EXPECT_EQ(p.layer_thickness_m, b.layer_thickness_m);
-      EXPECT_EQ(p.box_left_m, b.box_left_m);
-      EXPECT_EQ(p.box_right_m, b.box_right_m);
-      // the Eq. 13 depth floor is D50 (the largest disks, three quarters of the count)
-      EXPECT_NEAR(c.contact.depth_floor_m, 2.0 * p.radii_m[0], 2e-3 * p.radii_m[0]);  // 3 digits
-      // a marker layer one to one and a half of the largest disks thick
+      // the Eq. 13 depth floor is D50 (the largest disks, three quarters of the count), to 0.1 %
+      EXPECT_NEAR(c.contact.depth_floor_m, 2.0 * p.radii_m[0], 2e-3 * p.radii_m[0]);
+      // a marker layer one to one and a half of the largest disks thick (not scaled: 1.34 D
+      // for the baseline, 0.71x and 0.5x, about 1 D for 1.41x and 2x)
       EXPECT_GE(p.marker_thickness_m, 2.0 * p.radii_m[0] * 0.999);
       EXPECT_LE(p.marker_thickness_m, 3.0 * p.radii_m[0] * 1.01);
       EXPECT_EQ(c.fault.g_levels, (std::vector<double>{1, 80}));
-      EXPECT_EQ(c.fault.speed_m_s, base.members[k].config.fault.speed_m_s);
-      EXPECT_EQ(c.contact.kn0_N_m, base.members[k].config.contact.kn0_N_m);
+      // nothing else differs from the baseline's member of the same seed
+      ExperimentConfig back = c;
+      const ExperimentConfig& bm = base.members[k].config;
+      back.specimen.radii_m = bm.specimen.radii_m;
+      back.specimen.disks_per_layer = bm.specimen.disks_per_layer;
+      back.specimen.marker_thickness_m = bm.specimen.marker_thickness_m;
+      back.contact.depth_floor_m = bm.contact.depth_floor_m;
+      back.fault.g_levels = bm.fault.g_levels;
+      for (const Stage st : {Stage::Generate, Stage::Consolidate, Stage::Fault})
+        EXPECT_EQ(stage_fingerprint(back, st), stage_fingerprint(bm, st)) << "stage " << static_cast<int>(st);
     }
   }
   // factor 1 on the series: kappa held at 80 g on the 1.41x and 2x disks' own beds

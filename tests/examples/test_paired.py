@@ -81,7 +81,7 @@ class Paired(unittest.TestCase):
         # Monte Carlo of the rule planned for: n normal pairs of mean 1 and sd 1, resolved when
         # the 95 % t interval excludes zero. The planned n must reach 80 % (to the simulation's
         # error, 0.3 %); one pair fewer must not. (The exact noncentral-t power is 0.803 at
-        # n = 10 and 0.754 at n = 9.)
+        # n = 10 and 0.748 at n = 9.)
         n = paired.beds_needed(1.0, 1.0)
         self.assertEqual(n, 10)
         rng = random.Random(20261221)
@@ -99,10 +99,17 @@ class Paired(unittest.TestCase):
         self.assertGreater(power(n), 0.79)
         self.assertLess(power(n - 1), 0.78)
 
-    def test_beyond_the_tables_the_normal_quantiles(self):
-        # sd 10, trend 1: about ((1.96 + 0.84) 10 / 1)^2 = 785 pairs
-        n = paired.beds_needed(10.0, 1.0)
-        self.assertEqual(n, math.ceil(((paired.Z975 + paired.Z80) * 10.0) ** 2))
+    def test_beyond_the_tables_the_t_quantiles(self):
+        # the expansion continues the tables: t(0.975, 30) = 2.0423 and t(0.80, 30) = 0.8538
+        # from the table; t(0.975, 31) = 2.0395, t(0.975, 100) = 1.9840, t(0.80, 100) = 0.8452
+        self.assertAlmostEqual(paired.t_quantile(paired.Z975, 30), 2.0423, places=4)
+        self.assertAlmostEqual(paired.t_quantile(paired.Z80, 30), 0.8538, places=4)
+        self.assertAlmostEqual(paired.t_quantile(paired.Z975, 31), 2.0395, places=4)
+        self.assertAlmostEqual(paired.t_quantile(paired.Z975, 100), 1.9840, places=4)
+        self.assertAlmostEqual(paired.t_quantile(paired.Z80, 100), 0.8452, places=4)
+        # sd 10, trend 1: ((t975 + t80) 10)^2 with t at ~786 dof: 787 pairs (the normal
+        # quantiles alone would say 785)
+        self.assertEqual(paired.beds_needed(10.0, 1.0), 787)
 
 
 if __name__ == "__main__":
