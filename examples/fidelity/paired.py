@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Paired differences between two sweeps' members, matched by seed (docs/fidelity.md).
 
-    paired.py A/sweep/members.csv METRIC_A B/sweep/members.csv METRIC_B [--sign +1|-1]
+    paired.py A/sweep/members.csv METRIC_A B/sweep/members.csv METRIC_B [A2 ... B2 ...] [--sign +1|-1]
     paired.py --within METRIC_A METRIC_B A/sweep/members.csv [B/sweep/members.csv ...] [--sign +1|-1]
     ... [--plan D1,D2,...]
 
@@ -10,7 +10,9 @@ sample standard deviation and its 95 % interval (Student t, n - 1 degrees of fre
 what the interval says about the expected sign: 'expected', 'opposite', 'unresolved' (it
 contains zero) or 'not judged' (fewer than two pairs) -- the rule of scarp's own sweep report
 (src/analysis/statistics.h), for comparisons across two sweeps, which that report does not make.
-With --within, each member's METRIC_A - METRIC_B (two g-levels of one bed) over the members of
+Several quadruples (A, METRIC_A, B, METRIC_B) pool their pairs into one sample (the pairs of
+each quadruple matched by seed; a quadruple is one bed series, e.g. one disk size). With
+--within, each member's METRIC_A - METRIC_B (two g-levels of one bed) over the members of
 every sweep named, pooled: the beds of several sweeps as one sample (docs/fidelity.md pools the
 disk-size series this way, on the measured ground that its sizes give the same values).
 With --plan, the planning figure for each true trend D (the metric's unit): how many paired
@@ -107,12 +109,21 @@ def main(argv):
                 names.append(f"{sweep_name(path)}:{k[1]}" + (f" (group {k[0]})" if k[0] != "0" else ""))
         n = len(d)
         print(f"{ma} - {mb} over {n} beds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(names, d)))
-    elif len(argv) == 5:
-        a, b = column(argv[1], argv[2]), column(argv[3], argv[4])
-        seeds = sorted(set(a) & set(b))
-        d = [a[s] - b[s] for s in seeds]
+    elif len(argv) >= 5 and (len(argv) - 1) % 4 == 0:
+        d, names, seen = [], [], set()
+        for q in range(1, len(argv), 4):
+            pa, ma, pb, mb = argv[q:q + 4]
+            key = (os.path.realpath(pa), ma, os.path.realpath(pb), mb)
+            if key in seen:
+                sys.exit(f"{pa} {ma} {pb} {mb}: named twice (its pairs would count twice)")
+            seen.add(key)
+            a, b = column(pa, ma), column(pb, mb)
+            for seed in sorted(set(a) & set(b)):
+                d.append(a[seed] - b[seed])
+                names.append(f"{sweep_name(pa)}/{sweep_name(pb)}:{seed}" if len(argv) > 5 else seed)
         n = len(d)
-        print(f"{argv[2]} - {argv[4]} over {n} seeds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(seeds, d)))
+        what = f"{argv[2]} - {argv[4]}" + (f" (and {len(argv) // 4 - 1} more series)" if len(argv) > 5 else "")
+        print(f"{what} over {n} seeds: " + ", ".join(f"{s}: {x:.4g}" for s, x in zip(names, d)))
     else:
         sys.exit(__doc__)
     if n < 2:

@@ -55,6 +55,18 @@ class Paired(unittest.TestCase):
         # mean 3, sd sqrt(2.5) = 1.581, half-width t(0.975, 4) sd / sqrt(5) = 1.963
         self.assertIn("mean 3, sd 1.581, 95 % interval [1.037, 4.963]: expected", out)
 
+    def test_quadruples_pool_their_seed_pairs(self):
+        # (A a_1g - B a_80g) on seeds 1, 2: -9, -8; (B a_1g - A a_80g): 14, 15. Pooled: mean 3,
+        # sd sqrt(530 / 3) = 13.29, half-width t(0.975, 3) sd / 2 = 21.15
+        rc, out = run(self.a, "a_1g", self.b, "a_80g", self.b, "a_1g", self.a, "a_80g")
+        self.assertEqual(rc, 0, out)
+        self.assertIn("over 4 seeds", out)
+        self.assertIn("A/B:1: -9, A/B:2: -8, B/A:1: 14, B/A:2: 15", out)
+        self.assertIn("mean 3, sd 13.29, 95 % interval [-18.15, 24.15]: unresolved", out)
+        rc, out = run(self.a, "a_1g", self.b, "a_80g", self.a, "a_1g", self.b, "a_80g")
+        self.assertNotEqual(rc, 0)
+        self.assertIn("named twice", out)
+
     def test_a_sweep_named_twice_is_refused(self):
         rc, out = run("--within", "a_1g", "a_80g", self.a, self.a)
         self.assertNotEqual(rc, 0)
