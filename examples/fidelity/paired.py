@@ -46,16 +46,23 @@ def t_quantile(z, dof):
     return z + g1 / dof + g2 / dof ** 2 + g3 / dof ** 3
 
 
+def resolvable_trend(sd, n):
+    """The true trend n paired beds resolve with 80 % probability at this sd:
+    (t(0.975, n - 1) + t(0.80, n - 1)) sd / sqrt(n), t from the tables or t_quantile beyond."""
+    dof = n - 1
+    if dof <= len(T975):
+        t975, t80 = T975[dof - 1], T80[dof - 1]
+    else:
+        t975, t80 = t_quantile(Z975, dof), t_quantile(Z80, dof)
+    return (t975 + t80) * sd / math.sqrt(n)
+
+
 def beds_needed(sd, trend):
     """The smallest n >= 2 whose paired sample resolves a true trend with 80 % probability."""
     if trend <= 0:
         raise ValueError("a planned trend must be > 0")
     for n in range(2, 1000001):
-        if n - 1 <= len(T975):
-            t975, t80 = T975[n - 2], T80[n - 2]
-        else:
-            t975, t80 = t_quantile(Z975, n - 1), t_quantile(Z80, n - 1)
-        if (t975 + t80) * sd / math.sqrt(n) <= trend:
+        if resolvable_trend(sd, n) <= trend:
             return n
     return None
 
@@ -147,8 +154,8 @@ def main(argv):
         print(f"plan: a true trend of {trend:g} is resolved with 80 % probability by "
               + (f"{need} paired beds" if need else "more than a million paired beds") + f" (at sd {sd:.4g})")
     if plan:
-        five = (T975[3] + T80[3]) * sd / math.sqrt(5)
-        print(f"plan: five paired beds resolve, with 80 % probability, a true trend of {five:.3g} or more")
+        print(f"plan: five paired beds resolve, with 80 % probability, a true trend of "
+              f"{resolvable_trend(sd, 5):.3g} or more")
 
 
 if __name__ == "__main__":

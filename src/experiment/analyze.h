@@ -126,7 +126,6 @@ struct RunAnalysis {
   std::vector<std::string> figures;  // stems (without .png/.svg) relative to dir
 };
 
-
 // Analyses one saved run and writes <run>/analysis/summary.json (and the figures when
 // `figures`).  Throws InputError when the folder does not hold a finished run.  The overrides
 // measure a run another way: at another grain's resolution (runs of other disk sizes at one
