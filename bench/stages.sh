@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The study's stages against the engine's benchmark, in one sitting on one machine (issue 14's
 # acceptance): `scarp bench` on 1 and 2 threads before and after; the whole study from nothing
-# (examples/full-study.toml) on 2 threads with --profile, timed; on 1 thread, from that run's
-# beds, consolidation, the 80 g run and the 1 g run's first 10 mm of throw; then `scarp bench`
-# on 1 and 2 threads beside a busy shell loop that loads one core. Prints each stage's
-# particle-steps/s and its share of the bench at the same thread count (the range against the
-# bench before and after), and the loaded pair.
-#   bench/stages.sh [folder]        (default: a new temporary folder; ~30 min on 2 free cores)
+# (examples/full-study.toml) on 2 threads with --profile, timed; then, from that run's beds, on
+# 1 and on 2 threads, consolidation, the 80 g run and the 1 g run's first 10 mm of throw, each
+# between a bench just before and one just after it, the bracket repeated
+# SCARP_STAGES_REPEATS times (default 2); then `scarp bench` on 1 and 2 threads beside a busy
+# shell loop that loads one core. Prints each stage's particle-steps/s and its share of the
+# benches around it, the median share by stage and thread count, and the loaded pair.
+#   bench/stages.sh [folder]        (default: a new temporary folder; ~50 min on 2 free cores)
 # SCARP_STAGES_EXAMPLE=examples/default.toml tries the script on the small example (minutes).
 # Run it alone: another process on the machine makes every ratio below meaningless.
 set -euo pipefail
@@ -36,11 +37,12 @@ start=$(date +%s.%N)
 study=$(python3 -c "import sys; s = float(sys.argv[2]) - float(sys.argv[1]); print(f'{int(s // 60)} min {s % 60:.0f} s')" "$start" "$(date +%s.%N)")
 echo "full study from nothing, 2 threads: $study"
 
-# 1 thread, from the study's beds (new folders: the stages run again, not resumed)
-rm -rf "$out/one" "$out/one-10mm"
-"$bin" consolidate "$example" --out "$out/one" --specimen "$out/study/generate/specimen.scarp" --threads 1 --profile --quiet > "$out/one.log" 2>&1
-"$bin" fault "$example" --out "$out/one" --g 80 --specimen "$out/study/consolidate/specimen_80g.scarp" \
-  --threads 1 --profile --quiet >> "$out/one.log" 2>&1
+# Each stage again from the study's beds, on 1 and on 2 threads, bracketed by benches on the
+# same thread count (bench, consolidate, bench, 80 g, bench, 1 g first 10 mm, bench), the whole
+# bracket SCARP_STAGES_REPEATS times (default 2): the host's speed drifts by a quarter within
+# half an hour, so a stage is compared with the benches just before and just after it, and the
+# repeats show how far one comparison can be trusted.  New folders: the stages run again, not
+# resumed.
 python3 - "$example" "$out/first10mm.toml" <<'PY'
 import re, sys
 # the example's [fault] section with the throw 10 mm and one snapshot there (single-line keys)
@@ -60,8 +62,25 @@ if not done:
     sys.exit(f"{sys.argv[1]}: no fault.throw_m line to shorten")
 open(sys.argv[2], "w").write("\n".join(out) + "\n")
 PY
-"$bin" fault "$out/first10mm.toml" --out "$out/one-10mm" --g 1 --specimen "$out/study/consolidate/specimen_1g.scarp" \
-  --threads 1 --profile --quiet >> "$out/one.log" 2>&1
+repeats=${SCARP_STAGES_REPEATS:-2}
+for t in 1 2; do
+  for k in $(seq 1 "$repeats"); do
+    d="$out/bracket-$t-$k"
+    rm -rf "$d"
+    mkdir -p "$d"
+    bench "$t" "$d/bench-0.json"
+    "$bin" consolidate "$example" --out "$d/run" --specimen "$out/study/generate/specimen.scarp" \
+      --threads "$t" --profile --quiet > "$d/log" 2>&1
+    bench "$t" "$d/bench-1.json"
+    "$bin" fault "$example" --out "$d/run" --g 80 --specimen "$out/study/consolidate/specimen_80g.scarp" \
+      --threads "$t" --profile --quiet >> "$d/log" 2>&1
+    bench "$t" "$d/bench-2.json"
+    "$bin" fault "$out/first10mm.toml" --out "$d/run-10mm" --g 1 --specimen "$out/study/consolidate/specimen_1g.scarp" \
+      --threads "$t" --profile --quiet >> "$d/log" 2>&1
+    bench "$t" "$d/bench-3.json"
+    echo "bracket: $t thread(s), repeat $k done" >&2
+  done
+done
 
 for t in 1 2; do bench "$t" "$out/bench-post-$t.json"; done
 r1=$(rate "$out/bench-post-1.json"); r2=$(rate "$out/bench-post-2.json")
@@ -91,24 +110,51 @@ def stage(folder):
     steps = int(re.search(r'^\s*steps\s+(\d+)', prof, re.M).group(1))
     disks = json.load(open(os.path.join(folder, 'summary.json')))['disks']
     return wall, steps, disks
-rows = [('consolidate 1 -> 80 g', 'study/consolidate', 2), ('fault at 1 g', 'study/fault-1g', 2),
-        ('fault at 40 g', 'study/fault-40g', 2), ('fault at 80 g', 'study/fault-80g', 2),
-        ('consolidate 1 -> 80 g', 'one/consolidate', 1), ('fault at 80 g', 'one/fault-80g', 1),
-        ('fault at 1 g, first 10 mm', 'one-10mm/fault-1g', 1)]
-print(f"{'stage':28s} {'threads':>7s} {'steps':>9s} {'wall s':>8s} {'p-steps/s':>10s}  share of the bench (before, after)")
-worst = 9.0
-for name, folder, t in rows:
-    if not os.path.exists(os.path.join(out, folder, 'profile.txt')):
-        print(f"{name:28s} {t:7d}  not run by this example")
-        continue
-    wall, steps, disks = stage(os.path.join(out, folder))
+def share(name, folder, t, b):
+    wall, steps, disks = stage(folder)
     r = disks * steps / wall
-    lo, hi = (r / b for b in bench[t])
-    worst = min(worst, lo, hi)
+    lo, hi = (r / x for x in b)
     print(f"{name:28s} {t:7d} {steps:9d} {wall:8.1f} {r:10.3e}  {lo:.2f}, {hi:.2f}")
+    return r, lo, hi
+print("the study from nothing, against the benches before it and after the whole sitting:")
+print(f"{'stage':28s} {'threads':>7s} {'steps':>9s} {'wall s':>8s} {'p-steps/s':>10s}  share of the bench (before, after)")
+for name, folder in [('consolidate 1 -> 80 g', 'study/consolidate'), ('fault at 1 g', 'study/fault-1g'),
+                     ('fault at 40 g', 'study/fault-40g'), ('fault at 80 g', 'study/fault-80g')]:
+    if os.path.exists(os.path.join(out, folder, 'profile.txt')):
+        share(name, os.path.join(out, folder), 2, bench[2])
+    else:
+        print(f"{name:28s} {2:7d}  not run by this example")
+print()
+print("each stage between the benches just before and just after it (the acceptance's figures):")
+print(f"{'stage':28s} {'threads':>7s} {'steps':>9s} {'wall s':>8s} {'p-steps/s':>10s}  share of the bench (before, after)")
+stages = [('consolidate 1 -> 80 g', 'run/consolidate'), ('fault at 80 g', 'run/fault-80g'),
+          ('fault at 1 g, first 10 mm', 'run-10mm/fault-1g')]
+k = 1
+shares = {}
+while os.path.exists(os.path.join(out, f'bracket-1-{k}')) or os.path.exists(os.path.join(out, f'bracket-2-{k}')):
+    for t in (1, 2):
+        d = os.path.join(out, f'bracket-{t}-{k}')
+        if not os.path.exists(os.path.join(d, 'bench-3.json')):
+            continue
+        print(f"repeat {k}, {t} thread(s): benches " + ', '.join(f"{rate(os.path.join(d, f'bench-{i}.json')):.3e}" for i in range(4)))
+        for i, (name, folder) in enumerate(stages):
+            if not os.path.exists(os.path.join(d, folder, 'profile.txt')):
+                print(f"{name:28s} {t:7d}  not run by this example")
+                continue
+            b = (rate(os.path.join(d, f'bench-{i}.json')), rate(os.path.join(d, f'bench-{i + 1}.json')))
+            _, lo, hi = share(name, os.path.join(d, folder), t, b)
+            shares.setdefault((name, t), []).append(2.0 / (1.0 / lo + 1.0 / hi))  # against the benches' mean
+    k += 1
+print()
+print("share of the mean of the benches around it, by repeat (median); target >= 0.85:")
+worst = 9.0
+for (name, t), v in sorted(shares.items(), key=lambda x: (x[0][1], x[0][0])):
+    med = sorted(v)[len(v) // 2] if len(v) % 2 else 0.5 * (sorted(v)[len(v) // 2 - 1] + sorted(v)[len(v) // 2])
+    worst = min(worst, med)
+    print(f"  {name:28s} {t} thread(s): " + ', '.join(f'{x:.2f}' for x in v) + f"  (median {med:.2f})")
 wall, steps, _ = stage(os.path.join(out, 'study/generate'))
 print(f"{'generate (the deposit)':28s} {2:7d} {steps:9d} {wall:8.1f}")
-print(f"lowest share: {worst:.2f}  (target >= 0.85)")
+print(f"lowest median share: {worst:.2f}  (target >= 0.85)")
 l1 = [rate(f'loaded-1-{k}.json') for k in (1, 2, 3)]
 l2 = [rate(f'loaded-2-{k}.json') for k in (1, 2, 3)]
 print('one core loaded, 1 thread:  ' + ' '.join(f'{x:.3e}' for x in l1))

@@ -480,9 +480,12 @@ void World::rebuild_lists() {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto T = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t lo = t * n / T, hi = (t + 1) * n / T;
-    std::vector<int>& buf = S.rows[t];
-    std::vector<int>& wbuf = S.walls[t];
-    std::vector<int>& cand = S.cand[t];
+    // Each thread's buffers, moved out of the scratch for the build and back after it: their
+    // headers (begin, end) are written at every row, and side by side in S.rows they share a
+    // cache line between the threads (false sharing made pass 1 no faster on two threads).
+    std::vector<int> buf = std::move(S.rows[t]);
+    std::vector<int> wbuf = std::move(S.walls[t]);
+    std::vector<int> cand = std::move(S.cand[t]);
     buf.clear();
     wbuf.clear();
     const int* __restrict items = S.items.data();
@@ -576,6 +579,9 @@ void World::rebuild_lists() {
       xref_[i] = x_[i];
       yref_[i] = y_[i];
     }
+    S.rows[t] = std::move(buf);  // (their pages, for the next build)
+    S.walls[t] = std::move(wbuf);
+    S.cand[t] = std::move(cand);
   }
   reset_cross_outputs();
   max_disp2_ = 0;
@@ -1032,11 +1038,6 @@ long World::advance(long nsteps, double h) {
   kt_.resize(size());
   kr_.resize(size());
   if (rolling_) km_.resize(size());
-  // Every thread moves its own copy of the walls, identically: nothing shared is written
-  // outside the lanes, so the rebuild decision needs no extra barrier.
-  std::vector<std::vector<Wall>> walls(T, walls_);
-  std::vector<std::vector<Group>> groups(T, groups_);
-  std::vector<std::vector<double>> wdisp(T, wall_disp_);
   const double gy = -settings_.g_level * settings_.g0;
   const double skin = settings_.skin;
   const bool fixed = settings_.fixed_dt > 0;
@@ -1060,9 +1061,13 @@ long World::advance(long nsteps, double h) {
 #pragma omp barrier
       }
     };
-    std::vector<Wall>& wl = walls[t];
-    std::vector<Group>& gr = groups[t];
-    std::vector<double>& wd = wdisp[t];
+    // Every thread moves its own copy of the walls, identically: nothing shared is written
+    // outside the lanes, so the rebuild decision needs no extra barrier.  (Copied here, by the
+    // thread itself: copies made side by side by one thread share cache lines, written by
+    // every thread at every step.)
+    std::vector<Wall> wl = walls_;
+    std::vector<Group> gr = groups_;
+    std::vector<double> wd = wall_disp_;
     double step_h = h, clock = time_;
     long age = dt_age_;
     long s = 0;

@@ -21,7 +21,7 @@ void save_specimen(const std::string& path, const World& w, const SpecimenInfo& 
     << "\nbox_right_m = " << info.box_right_m << "\nsurface_m = " << info.surface_m
     << "\nseed = " << info.seed << "\ndisks = " << w.size() << "\nend\n";
   w.save_state(o);
-  write_file_atomic(path, encode_checkpoint(kKind, o.str()));
+  write_file_atomic(path, encode_checkpoint(kKind, o.view()));
 }
 
 World load_specimen(const std::string& path, SpecimenInfo* info) {

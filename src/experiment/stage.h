@@ -62,7 +62,7 @@ std::string checkpoint_payload(const P& progress, const World& w) {
   std::ostringstream o;
   o << record::to_text(progress);
   w.save_state(o);
-  return o.str();
+  return std::move(o).str();  // (moved out: the payload is the size of the bed)
 }
 
 // The progress record and the World of a payload read back.  A payload this scarp cannot read

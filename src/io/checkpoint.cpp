@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -106,8 +107,17 @@ std::string encode_checkpoint(std::string_view kind, std::string_view payload,
   return out;
 }
 
-std::string decode_checkpoint(std::string_view b, std::string_view kind, const std::string& name) {
-  const std::size_t size = b.size();
+namespace {
+constexpr std::size_t kMaxHead = 16 + kCheckpointMaxKind + 8;  // the longest header
+
+struct Header {
+  std::size_t head = 0;      // where the payload starts
+  std::size_t payload = 0;   // its length
+};
+
+// Every check of the container but the CRC, on the first min(size, kMaxHead) bytes of a
+// checkpoint of `size` bytes (the header's fields all lie there).
+Header parse_header(std::string_view b, std::size_t size, std::string_view kind, const std::string& name) {
   if (size == 0) refuse(name, "empty file (truncated checkpoint)");
   const std::size_t m = std::min(size, sizeof kMagic);
   if (std::memcmp(b.data(), kMagic, m) != 0)
@@ -136,13 +146,70 @@ std::string decode_checkpoint(std::string_view b, std::string_view kind, const s
   if (plen < room - 4)
     refuse(name, "corrupt checkpoint (" + std::to_string(room - 4 - plen) +
                      " unexpected bytes after the payload)");
-  const std::string_view payload = b.substr(head, static_cast<std::size_t>(plen));
-  const auto stored = get_le<std::uint32_t>(b, head + static_cast<std::size_t>(plen));
-  const std::uint32_t actual = crc_of(payload);
+  return {head, static_cast<std::size_t>(plen)};
+}
+
+void check_crc(std::uint32_t stored, std::uint32_t actual, const std::string& name) {
   if (stored != actual)
     refuse(name, "corrupt checkpoint (CRC-32 mismatch: stored " + hex32(stored) + ", computed " +
                      hex32(actual) + ")");
-  return std::string(payload);
+}
+
+// The payload inside a checkpoint's bytes, every check passed (a view into `b`).
+std::string_view checked_payload(std::string_view b, std::string_view kind, const std::string& name) {
+  const Header h = parse_header(b.substr(0, std::min(b.size(), kMaxHead)), b.size(), kind, name);
+  const std::string_view payload = b.substr(h.head, h.payload);
+  check_crc(get_le<std::uint32_t>(b, h.head + h.payload), crc_of(payload), name);
+  return payload;
+}
+
+// Whether the file at `path` is a valid checkpoint of `kind` (decode_checkpoint would accept
+// its bytes), read through a small buffer: the rotation in save_checkpoint asks this of a
+// bed-sized file at every save, and reading it whole into memory cost ~45 ms of an 8 MB
+// checkpoint's ~100 (fresh pages), against ~2 ms this way.
+bool checkpoint_file_intact(const std::string& path, std::string_view kind) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return false;
+  const auto size = static_cast<std::size_t>(st.st_size);
+  std::string buf(std::max<std::size_t>(kMaxHead, 1 << 20), '\0');
+  auto read_at = [&](std::size_t off, std::size_t n) {  // n <= buf.size(); false if short
+    std::size_t got = 0;
+    while (got < n) {
+      const ssize_t r = ::pread(fd, buf.data() + got, n - got, static_cast<off_t>(off + got));
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) return false;
+      got += static_cast<std::size_t>(r);
+    }
+    return true;
+  };
+  try {
+    const std::size_t first = std::min(size, kMaxHead);
+    if (!read_at(0, first)) return false;
+    const Header h = parse_header(std::string_view(buf.data(), first), size, kind, path);
+    uLong c = crc32(0L, Z_NULL, 0);
+    for (std::size_t off = 0; off < h.payload;) {
+      const std::size_t n = std::min(buf.size(), h.payload - off);
+      if (!read_at(h.head + off, n)) return false;
+      c = crc32(c, reinterpret_cast<const Bytef*>(buf.data()), static_cast<uInt>(n));
+      off += n;
+    }
+    if (!read_at(h.head + h.payload, 4)) return false;
+    check_crc(get_le<std::uint32_t>(std::string_view(buf.data(), 4), 0), static_cast<std::uint32_t>(c), path);
+  } catch (const CheckpointError&) {
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+std::string decode_checkpoint(std::string_view b, std::string_view kind, const std::string& name) {
+  return std::string(checked_payload(b, kind, name));
 }
 
 std::string checkpoint_path(const std::string& dir, const std::string& stem) {
@@ -167,14 +234,7 @@ void save_checkpoint(const std::string& dir, const std::string& stem, std::strin
   write_file_atomic(next, encode_checkpoint(kind, payload));
   // 2. the current one becomes the previous one, if it is good (a bad one is not worth
   //    keeping over a good previous one)
-  bool cur_good = false;
-  if (exists(cur)) {
-    try {
-      (void)decode_checkpoint(read_file(cur), kind, cur);
-      cur_good = true;
-    } catch (const std::exception&) {
-    }
-  }
+  const bool cur_good = checkpoint_file_intact(cur, kind);
   if (cur_good && std::rename(cur.c_str(), prev.c_str()) != 0)
     throw RunError("cannot rotate checkpoint " + cur + " to " + prev + ": " + std::strerror(errno));
   // 3. the new one becomes the current one

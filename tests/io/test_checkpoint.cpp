@@ -166,6 +166,36 @@ TEST(Checkpoint, FallsBackToThePreviousOne) {
   EXPECT_EQ(w.lines.at(0), cur + ": missing (a save was interrupted)");
 }
 
+// The rotation reads the current file through a 1 MiB buffer to decide whether it is worth
+// keeping; a payload of several buffers must be checked whole: a flip in its last part, a cut
+// at its end or a bad CRC makes the current one not worth keeping over the good previous one.
+TEST(Checkpoint, RotationChecksTheWholeFileInChunks) {
+  TempDir d("ckpt_chunks");
+  std::string big(2'600'000, '\0');  // three chunks
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>((i * 131) ^ (i >> 9));
+  const std::string cur = checkpoint_path(d.str(), "s"), prev = previous_checkpoint_path(d.str(), "s");
+  save_checkpoint(d.str(), "s", "fault", "A" + big);
+  save_checkpoint(d.str(), "s", "fault", "B" + big);
+  EXPECT_EQ(decode_checkpoint(read_file(prev), "fault")[0], 'A');  // the good one, rotated
+  const std::string good = read_file(cur);
+  std::string flipped = good;
+  flipped[good.size() - 100] = static_cast<char>(flipped[good.size() - 100] ^ 0x10);  // last chunk
+  std::string bad_crc = good;
+  bad_crc.back() = static_cast<char>(bad_crc.back() ^ 1);
+  for (const std::string& bad : {flipped, good.substr(0, good.size() - 1), bad_crc, good + "x",
+                                 encode_checkpoint("consolidation", "B" + big), std::string("SCARP")}) {
+    save_checkpoint(d.str(), "s", "fault", "A" + big);
+    save_checkpoint(d.str(), "s", "fault", "X" + big);  // prev: a good "A"
+    write_raw(cur, bad);
+    save_checkpoint(d.str(), "s", "fault", "C" + big);
+    EXPECT_EQ(decode_checkpoint(read_file(prev), "fault")[0], 'A') << bad.size();  // kept
+    EXPECT_EQ(decode_checkpoint(read_file(cur), "fault")[0], 'C');
+  }
+  // a good multi-chunk current one is rotated
+  save_checkpoint(d.str(), "s", "fault", "D" + big);
+  EXPECT_EQ(decode_checkpoint(read_file(prev), "fault")[0], 'C');
+}
+
 TEST(Checkpoint, FailedWriteLeavesThePreviousFileIntact) {
   TempDir d("ckpt_failed_write");
   save_checkpoint(d.str(), "s", "fault", "first");
