@@ -6,7 +6,9 @@
 # between a bench just before and one just after it, the bracket repeated
 # SCARP_STAGES_REPEATS times (default 2); then `scarp bench` on 1 and 2 threads beside a busy
 # shell loop that loads one core. Prints each stage's particle-steps/s and its share of the
-# benches around it, the median share by stage and thread count, and the loaded pair.
+# benches around it, and, by stage and thread count, its share of the mean of those two
+# benches in each repeat with their median (the figure held to the 0.85 target: softer than
+# the lower of the two shares, which is printed beside it), and the loaded pair.
 #   bench/stages.sh [folder]        (default: a new temporary folder; ~50 min on 2 free cores)
 # SCARP_STAGES_EXAMPLE=examples/default.toml tries the script on the small example (minutes).
 # Run it alone: another process on the machine makes every ratio below meaningless.
@@ -16,6 +18,8 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)  # the caller's relative folder, before the cd below
 cd "$(dirname "$0")/.."
 example=${SCARP_STAGES_EXAMPLE:-examples/full-study.toml}
+repeats=${SCARP_STAGES_REPEATS:-2}
+[[ $repeats =~ ^[1-9][0-9]*$ ]] || { echo "SCARP_STAGES_REPEATS: '$repeats' is not a whole number of at least 1" >&2; exit 2; }
 scripts/setup.sh release >&2
 bin="$out/scarp"  # a copy: a rebuild while this runs must not change the binary under it
 cp build/release/scarp "$bin"
@@ -62,7 +66,7 @@ if not done:
     sys.exit(f"{sys.argv[1]}: no fault.throw_m line to shorten")
 open(sys.argv[2], "w").write("\n".join(out) + "\n")
 PY
-repeats=${SCARP_STAGES_REPEATS:-2}
+rm -rf "$out"/bracket-*  # (an earlier sitting's repeats in this folder must not be counted)
 for t in 1 2; do
   for k in $(seq 1 "$repeats"); do
     d="$out/bracket-$t-$k"
@@ -146,6 +150,8 @@ while os.path.exists(os.path.join(out, f'bracket-1-{k}')) or os.path.exists(os.p
             shares.setdefault((name, t), []).append(2.0 / (1.0 / lo + 1.0 / hi))  # against the benches' mean
     k += 1
 print()
+if not shares:
+    sys.exit("no bracketed stage finished: no share to report")
 print("share of the mean of the benches around it, by repeat (median); target >= 0.85:")
 worst = 9.0
 for (name, t), v in sorted(shares.items(), key=lambda x: (x[0][1], x[0][0])):

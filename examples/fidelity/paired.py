@@ -46,15 +46,20 @@ def t_quantile(z, dof):
     return z + g1 / dof + g2 / dof ** 2 + g3 / dof ** 3
 
 
+def t975(dof):
+    """t(0.975, dof): the table, or t_quantile beyond it."""
+    return T975[dof - 1] if dof <= len(T975) else t_quantile(Z975, dof)
+
+
+def t80(dof):
+    """t(0.80, dof): the table, or t_quantile beyond it."""
+    return T80[dof - 1] if dof <= len(T80) else t_quantile(Z80, dof)
+
+
 def resolvable_trend(sd, n):
     """The true trend n paired beds resolve with 80 % probability at this sd:
     (t(0.975, n - 1) + t(0.80, n - 1)) sd / sqrt(n), t from the tables or t_quantile beyond."""
-    dof = n - 1
-    if dof <= len(T975):
-        t975, t80 = T975[dof - 1], T80[dof - 1]
-    else:
-        t975, t80 = t_quantile(Z975, dof), t_quantile(Z80, dof)
-    return (t975 + t80) * sd / math.sqrt(n)
+    return (t975(n - 1) + t80(n - 1)) * sd / math.sqrt(n)
 
 
 def beds_needed(sd, trend):
@@ -136,11 +141,9 @@ def main(argv):
     if n < 2:
         print("not judged (fewer than two pairs)")
         return
-    if n - 1 > len(T975):
-        sys.exit("more than 31 pairs: extend the t table")
     mean = sum(d) / n
     sd = math.sqrt(sum((x - mean) ** 2 for x in d) / (n - 1))
-    half = T975[n - 2] * sd / math.sqrt(n)
+    half = t975(n - 1) * sd / math.sqrt(n)
     lo, hi = mean - half, mean + half
     if sign * lo > 0 and sign * hi > 0:
         order = "expected"

@@ -1028,6 +1028,9 @@ double World::lane_step(std::size_t lane, double h, double gy, bool record, int 
 // Runs up to nsteps steps at time step h, until a list rebuild is due or the lanes should be
 // rebalanced; returns the steps done (at least 1).
 long World::advance(long nsteps, double h) {
+  // (at least one step: its barrier is what keeps thread 0's write-back of the walls below
+  // from racing the other threads' copies of them)
+  if (nsteps < 1) throw std::logic_error("World::advance: at least one step");
   const std::size_t T = lanes_.size();
   constexpr long kRebalanceSteps = 1000;  // the lanes follow the threads' speed at least this often
   if (T > 1) nsteps = std::min(nsteps, kRebalanceSteps);

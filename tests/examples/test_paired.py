@@ -111,6 +111,16 @@ class Paired(unittest.TestCase):
         self.assertGreater(power(n), 0.79)
         self.assertLess(power(n - 1), 0.78)
 
+    def test_more_pairs_than_the_table_get_their_interval(self):
+        # 40 beds, differences 1..40: mean 20.5, sd sqrt(40 * 41 / 12) = 11.69; half-width
+        # t(0.975, 39) sd / sqrt(40) with t(0.975, 39) = 2.0227 (tables): 3.739
+        rows = [(k, "done", 100 + k, 100) for k in range(1, 41)]
+        big = write_sweep(self.tmp.name, "C", rows)
+        rc, out = run("--within", "a_1g", "a_80g", big)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("over 40 beds", out)
+        self.assertIn("mean 20.5, sd 11.69, 95 % interval [16.76, 24.24]: expected", out)
+
     def test_beyond_the_tables_the_t_quantiles(self):
         # the expansion continues the tables: t(0.975, 30) = 2.0423 and t(0.80, 30) = 0.8538
         # from the table; t(0.975, 31) = 2.0395, t(0.975, 100) = 1.9840, t(0.80, 100) = 0.8452
