@@ -70,7 +70,6 @@ rm -rf "$out"/bracket-*  # (an earlier sitting's repeats in this folder must not
 for t in 1 2; do
   for k in $(seq 1 "$repeats"); do
     d="$out/bracket-$t-$k"
-    rm -rf "$d"
     mkdir -p "$d"
     bench "$t" "$d/bench-0.json"
     "$bin" consolidate "$example" --out "$d/run" --specimen "$out/study/generate/specimen.scarp" \
@@ -103,7 +102,7 @@ kill $load
 trap - EXIT
 
 python3 - "$out" <<'PY'
-import json, os, re, sys
+import json, os, re, statistics, sys
 out = sys.argv[1]
 def rate(f):
     return json.load(open(os.path.join(out, f)))['particle_steps_per_s']
@@ -155,7 +154,7 @@ if not shares:
 print("share of the mean of the benches around it, by repeat (median); target >= 0.85:")
 worst = 9.0
 for (name, t), v in sorted(shares.items(), key=lambda x: (x[0][1], x[0][0])):
-    med = sorted(v)[len(v) // 2] if len(v) % 2 else 0.5 * (sorted(v)[len(v) // 2 - 1] + sorted(v)[len(v) // 2])
+    med = statistics.median(v)
     worst = min(worst, med)
     print(f"  {name:28s} {t} thread(s): " + ', '.join(f'{x:.2f}' for x in v) + f"  (median {med:.2f})")
 wall, steps, _ = stage(os.path.join(out, 'study/generate'))

@@ -24,8 +24,8 @@ namespace {
 constexpr char kMagic[8] = {'S', 'C', 'A', 'R', 'P', 'C', 'K', 'P'};
 constexpr std::size_t kFixed = 8 + 4 + 4 + 8 + 4;  // everything but the kind and the payload
 
-std::uint32_t crc_of(std::string_view data) {
-  uLong c = crc32(0L, Z_NULL, 0);
+// zlib's CRC-32 of `data`, continued from `c` (a checkpoint read in chunks)
+std::uint32_t crc_of(std::string_view data, uLong c = crc32(0L, Z_NULL, 0)) {
   const auto* p = reinterpret_cast<const Bytef*>(data.data());
   std::size_t left = data.size();
   while (left > 0) {  // crc32 takes a uInt length
@@ -192,15 +192,15 @@ bool checkpoint_file_intact(const std::string& path, std::string_view kind) {
     const std::size_t first = std::min(size, kMaxHead);
     if (!read_at(0, first)) return false;
     const Header h = parse_header(std::string_view(buf.data(), first), size, kind, path);
-    uLong c = crc32(0L, Z_NULL, 0);
+    std::uint32_t c = crc_of({});
     for (std::size_t off = 0; off < h.payload;) {
       const std::size_t n = std::min(buf.size(), h.payload - off);
       if (!read_at(h.head + off, n)) return false;
-      c = crc32(c, reinterpret_cast<const Bytef*>(buf.data()), static_cast<uInt>(n));
+      c = crc_of(std::string_view(buf.data(), n), c);
       off += n;
     }
     if (!read_at(h.head + h.payload, 4)) return false;
-    check_crc(get_le<std::uint32_t>(std::string_view(buf.data(), 4), 0), static_cast<std::uint32_t>(c), path);
+    check_crc(get_le<std::uint32_t>(std::string_view(buf.data(), 4), 0), c, path);
   } catch (const CheckpointError&) {
     return false;
   }
