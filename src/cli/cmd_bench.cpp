@@ -52,8 +52,9 @@ void register_bench(CLI::App& app) {
       std::printf("lanes (balls)       ");
       for (const std::size_t b : r.lane_balls) std::printf(" %zu", b);
       std::printf("  (split by the threads' measured speed)\n");
-      std::printf("threads in use       %d (%ld probes, %ld switches)\n", r.threads_in_use,
-                  r.thread_probes, r.thread_switches);
+      std::printf("threads in use       %d (%ld probes: %ld steps in %.3f s; %ld switches)\n",
+                  r.threads_in_use, r.thread_probes, r.thread_probe_steps, r.thread_probe_seconds,
+                  r.thread_switches);
       if (!r.profile.empty()) std::printf("%s", r.profile.c_str());
     }
   });

@@ -37,7 +37,10 @@ ThreadGovernor::ThreadGovernor(int max, Options o)
 
 long ThreadGovernor::steps_left() const {
   if (max_ == 1) return std::numeric_limits<long>::max();
-  const long chunk = probing_ ? o_.probe_steps : (first_ ? o_.first_steps : o_.run_steps);
+  // a probe stops at its check first (a far loss ends it there)
+  const long check = std::min(o_.probe_check_steps, o_.probe_steps);
+  const long probe = chunk_steps_ < check ? check : o_.probe_steps;
+  const long chunk = probing_ ? probe : (first_ ? o_.first_steps : o_.run_steps);
   return std::max(1L, chunk - chunk_steps_);
 }
 
@@ -56,9 +59,13 @@ void ThreadGovernor::report(long steps, double seconds) {
   chunk_steps_ += steps;
   chunk_seconds_ += seconds;
   if (probing_) {
-    if (chunk_steps_ < o_.probe_steps) return;
+    if (chunk_steps_ < o_.probe_check_steps && chunk_steps_ < o_.probe_steps) return;
     const double rate = static_cast<double>(chunk_steps_) / std::max(chunk_seconds_, 1e-12);
+    // past its check, a probe runs on unless it is losing by far
+    if (chunk_steps_ < o_.probe_steps && !(rate < run_rate_ * o_.far_slower)) return;
     ++probes_;
+    probe_steps_total_ += chunk_steps_;
+    probe_seconds_total_ += chunk_seconds_;
     probing_ = false;
     if (rate > run_rate_ * (1.0 + o_.margin)) {
       current_ = probe_;

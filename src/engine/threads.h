@@ -33,8 +33,11 @@ class SpinSleepBarrier {
 // below max, one more first) for `probe_steps`, and keeps the probe's count when that was
 // faster by more than `margin`.  A probe that loses doubles the stretch before the next one,
 // or quadruples it when the probe ran below `far_slower` of the run's speed (up to
-// `max_run_steps`), so a quiet machine pays under 1 % for the probes, and a busy one, where a
-// probe of one thread more costs about twice its steps, little more; a change of the
+// `max_run_steps`), so a quiet machine pays under 1 % for the probes.  A probe already below
+// `far_slower` after its first `probe_check_steps` ends there: on a busy machine a probe of one
+// thread more runs at about 0.4 of the run's speed (measured beside a busy loop), so its full
+// length cost 2.5 times its steps and most of the run's loss to the probing; a probe that is
+// near, or winning, always runs its full length before it decides.  A change of the
 // measured speed by more than `change` that another count could gain from (a rise below
 // `max`, a fall above one thread) restarts the probing at once.
 class ThreadGovernor {
@@ -43,6 +46,7 @@ class ThreadGovernor {
     long first_steps = 300;  // the first chunk: a run on a busy machine learns it early
     long run_steps = 1000;
     long probe_steps = 150;
+    long probe_check_steps = 40;  // a probe this far in and below far_slower ends, lost by far
     long max_run_steps = 32000;
     double margin = 0.03;
     double far_slower = 0.75;  // a probe below this share of the run's speed: stretch x4, not x2
@@ -59,6 +63,9 @@ class ThreadGovernor {
   void report(long steps, double seconds);
   long switches() const { return switches_; }
   long probes() const { return probes_; }
+  // what the probes took, summed (their steps and seconds), for the overhead they cost
+  long probe_steps() const { return probe_steps_total_; }
+  double probe_seconds() const { return probe_seconds_total_; }
 
  private:
   void start_probe();
@@ -76,6 +83,8 @@ class ThreadGovernor {
   double run_rate_ = 0;       // steps per second on current_, last stretch
   double settled_rate_ = 0;   // the run rate when the last probe lost (for `change`)
   long switches_ = 0, probes_ = 0;
+  long probe_steps_total_ = 0;
+  double probe_seconds_total_ = 0;
 };
 
 }  // namespace scarp

@@ -100,6 +100,8 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.threads_in_use = w.threads_in_use();
   r.thread_switches = w.thread_governor().switches();
   r.thread_probes = w.thread_governor().probes();
+  r.thread_probe_steps = w.thread_governor().probe_steps();
+  r.thread_probe_seconds = w.thread_governor().probe_seconds();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   r.peak_rss_bytes_per_particle =
@@ -210,6 +212,8 @@ std::string to_json(const BenchResult& r) {
     << ", \"rebuilds\": " << r.rebuilds << ", \"unbalanced_ratio\": " << r.unbalanced_ratio
     << ", \"threads_in_use\": " << r.threads_in_use
     << ", \"thread_switches\": " << r.thread_switches << ", \"thread_probes\": " << r.thread_probes
+    << ", \"thread_probe_steps\": " << r.thread_probe_steps
+    << ", \"thread_probe_seconds\": " << r.thread_probe_seconds
     << ", \"lane_balls\": [";
   for (std::size_t L = 0; L < r.lane_balls.size(); ++L) o << (L ? ", " : "") << r.lane_balls[L];
   o << "]}";

@@ -44,6 +44,8 @@ struct BenchResult {
   std::string profile;                  // fault: the stage's --profile table
   int threads_in_use = 0;               // the thread governor's choice at the end
   long thread_switches = 0, thread_probes = 0;
+  long thread_probe_steps = 0;       // the probes' steps and seconds, summed (the bed case)
+  double thread_probe_seconds = 0;
 };
 
 BenchResult run_benchmark(const BenchOptions& opt);

@@ -66,6 +66,30 @@ TEST(ThreadGovernor, AProbeThatLosesByFarBacksOffFourfold) {
   EXPECT_EQ(near.probes(), 5);
 }
 
+TEST(ThreadGovernor, AProbeLosingByFarEndsAtItsCheckAndANearOneRunsItsLength) {
+  // the busy core again: the first probe (one thread, winning) runs its 150 steps, and each
+  // later probe of two threads, at 0.4 of the run's speed, ends after its first 40
+  ThreadGovernor far(2);
+  drive(far, 20000, [](int t) { return t == 2 ? 400.0 : 1000.0; });
+  ASSERT_EQ(far.probes(), 3);
+  EXPECT_EQ(far.probe_steps(), 150 + 2 * 40);
+  EXPECT_NEAR(far.probe_seconds(), 150 / 1000.0 + 2 * 40 / 400.0, 1e-12);
+  // at 0.9 of the run's speed a probe is no far loss: each runs its whole length
+  ThreadGovernor near(2);
+  drive(near, 20000, [](int t) { return t == 2 ? 900.0 : 1000.0; });
+  EXPECT_EQ(near.probe_steps(), 5 * 150);
+  // on a quiet machine the probe of one thread, at 0.5 of two threads' speed, ends at 40
+  ThreadGovernor quiet(2);
+  drive(quiet, 1300, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
+  EXPECT_EQ(quiet.probe_steps(), 40);
+  // a probe that wins is never cut short: the loads leave, and two threads win all 150 steps
+  const long before = far.probe_steps(), switched = far.switches();
+  for (int k = 0; k < 10000 && far.switches() == switched; ++k)
+    drive(far, 10, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
+  EXPECT_EQ(far.threads(), 2);
+  EXPECT_EQ(far.probe_steps() - before, 150);
+}
+
 TEST(ThreadGovernor, ReturnsToAllThreadsWhenTheLoadLeaves) {
   ThreadGovernor g(2);
   drive(g, 5000, [](int t) { return t == 2 ? 600.0 : 1000.0; });
