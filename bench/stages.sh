@@ -5,10 +5,11 @@
 # 1 and on 2 threads, consolidation, the 80 g run and the 1 g run's first 10 mm of throw, each
 # between a bench just before and one just after it, the bracket repeated
 # SCARP_STAGES_REPEATS times (default 2); then `scarp bench` on 1 and 2 threads beside a busy
-# shell loop that loads one core. Prints each stage's particle-steps/s and its share of the
+# shell loop that loads one core (SCARP_STAGES_LOADED_ROUNDS rounds of 1, 2, 2, 1 threads). Prints each stage's particle-steps/s and its share of the
 # benches around it, and, by stage and thread count, its share of the mean of those two
 # benches in each repeat with their median (the figure held to the 0.85 target: softer than
-# the lower of the two shares, which is printed beside it), and the loaded pair.
+# the lower of the two shares, which is printed beside it), and the loaded pairs with their
+# interval and the governor's own overhead.
 #   bench/stages.sh [folder]        (default: a new temporary folder; ~50 min on 2 free cores)
 # SCARP_STAGES_EXAMPLE=examples/default.toml tries the script on the small example (minutes).
 # Run it alone: another process on the machine makes every ratio below meaningless.
@@ -20,6 +21,9 @@ cd "$(dirname "$0")/.."
 example=${SCARP_STAGES_EXAMPLE:-examples/full-study.toml}
 repeats=${SCARP_STAGES_REPEATS:-2}
 [[ $repeats =~ ^[1-9][0-9]*$ ]] || { echo "SCARP_STAGES_REPEATS: '$repeats' is not a whole number of at least 1" >&2; exit 2; }
+loaded_rounds=${SCARP_STAGES_LOADED_ROUNDS:-3}
+[[ $loaded_rounds =~ ^[1-9][0-9]*$ ]] || { echo "SCARP_STAGES_LOADED_ROUNDS: '$loaded_rounds' is not a whole number of at least 1" >&2; exit 2; }
+rm -f "$out"/loaded-*.json  # an earlier sitting's pairs must not be counted
 scripts/setup.sh release >&2
 bin="$out/scarp"  # a copy: a rebuild while this runs must not change the binary under it
 cp build/release/scarp "$bin"
@@ -89,16 +93,22 @@ for t in 1 2; do bench "$t" "$out/bench-post-$t.json"; done
 r1=$(rate "$out/bench-post-1.json"); r2=$(rate "$out/bench-post-2.json")
 echo "bench after: 1 thread $r1, 2 threads $r2 particle-steps/s"
 
-# one core loaded by a shell loop (killed by its process id), the pair interleaved three times;
-# a 2-thread run may fall back to one thread (the governor: threads_in_use, thread_switches)
+# one core loaded by a shell loop (killed by its process id), in SCARP_STAGES_LOADED_ROUNDS
+# rounds of 1, 2, 2, 1 threads (default 3: six pairs): the loaded host's speed swings by a
+# quarter between consecutive runs, so one pair says little.  A 2-thread run may fall back to
+# one thread (the governor: threads_in_use, thread_switches); its governor_overhead is its own
+# time against its own speed on the count it ended on, which the host's swings between runs
+# do not enter.
 ( while :; do :; done ) &
 load=$!
-trap 'kill $load 2>/dev/null || true' EXIT
-for k in 1 2 3; do
-  bench 1 "$out/loaded-1-$k.json"
-  bench 2 "$out/loaded-2-$k.json"
+trap 'kill -KILL $load 2>/dev/null || true' EXIT
+for k in $(seq "$loaded_rounds"); do
+  bench 1 "$out/loaded-1-$k-a.json"
+  bench 2 "$out/loaded-2-$k-a.json"
+  bench 2 "$out/loaded-2-$k-b.json"
+  bench 1 "$out/loaded-1-$k-b.json"
 done
-kill $load
+kill -KILL $load
 trap - EXIT
 
 python3 - "$out" <<'PY'
@@ -160,15 +170,32 @@ for (name, t), v in sorted(shares.items(), key=lambda x: (x[0][1], x[0][0])):
 wall, steps, _ = stage(os.path.join(out, 'study/generate'))
 print(f"{'generate (the deposit)':28s} {2:7d} {steps:9d} {wall:8.1f}")
 print(f"lowest median share: {worst:.2f}  (target >= 0.85)")
-l1 = [rate(f'loaded-1-{k}.json') for k in (1, 2, 3)]
-l2 = [rate(f'loaded-2-{k}.json') for k in (1, 2, 3)]
-print('one core loaded, 1 thread:  ' + ' '.join(f'{x:.3e}' for x in l1))
-print('one core loaded, 2 threads: ' + ' '.join(f'{x:.3e}' for x in l2))
-m1, m2 = sum(l1) / 3, sum(l2) / 3
-print(f"loaded: 2 threads / 1 thread {m2 / m1:.2f} (means; run by run "
-      + ' '.join(f'{b / a:.2f}' for a, b in zip(l1, l2)) + ')  (target >= 1)')
-for k in (1, 2, 3):
-    d = json.load(open(os.path.join(out, f'loaded-2-{k}.json')))
-    print(f"loaded 2-thread run {k}: threads in use at the end {d.get('threads_in_use')}, "
-          f"switches {d.get('thread_switches')}, probes {d.get('thread_probes')}")
+pairs, over = [], []
+k = 1
+while os.path.exists(os.path.join(out, f'loaded-1-{k}-b.json')):
+    for h in 'ab':
+        a, b = rate(f'loaded-1-{k}-{h}.json'), rate(f'loaded-2-{k}-{h}.json')
+        d = json.load(open(os.path.join(out, f'loaded-2-{k}-{h}.json')))
+        pairs.append(b / a)
+        over.append(d.get('governor_overhead'))
+        print(f"one core loaded, round {k}{h}: 1 thread {a:.3e}, 2 threads {b:.3e} ({b / a:.2f}); the 2-thread run: "
+              f"threads in use at the end {d.get('threads_in_use')}, switches {d.get('thread_switches')}, "
+              f"probes {d.get('thread_probes')} ({d.get('thread_probe_steps')} steps), governor overhead "
+              + (f"{100 * d['governor_overhead']:+.2f} %" if d.get('governor_overhead') is not None else "n/a"))
+    k += 1
+if pairs:
+    import math
+    lg = [math.log(x) for x in pairs]
+    m = statistics.mean(lg)
+    line = f"loaded: 2 threads / 1 thread, geometric mean of {len(pairs)} pairs {math.exp(m):.3f}"
+    if len(lg) > 1:
+        sys.path.insert(0, os.path.join(os.getcwd(), 'examples', 'fidelity'))
+        from paired import t975  # Student's t, the one table of the repository
+        h = t975(len(lg) - 1) * statistics.stdev(lg) / math.sqrt(len(lg))
+        line += f" (95 % interval {math.exp(m - h):.3f} to {math.exp(m + h):.3f})"
+    print(line + "  (target >= 1)")
+    o = [x for x in over if x is not None]
+    if o:
+        print(f"loaded 2-thread runs' governor overhead: mean {100 * statistics.mean(o):+.2f} %, "
+              f"range {100 * min(o):+.2f} to {100 * max(o):+.2f} %")
 PY

@@ -1,5 +1,6 @@
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -55,6 +56,9 @@ void register_bench(CLI::App& app) {
       std::printf("threads in use       %d (%ld probes: %ld steps in %.3f s; %ld switches)\n",
                   r.threads_in_use, r.thread_probes, r.thread_probe_steps, r.thread_probe_seconds,
                   r.thread_switches);
+      if (std::isfinite(r.governor_overhead))
+        std::printf("governor overhead    %+.2f %% (its time against its own speed on %d thread%s)\n",
+                    100.0 * r.governor_overhead, r.threads_in_use, r.threads_in_use == 1 ? "" : "s");
       if (!r.profile.empty()) std::printf("%s", r.profile.c_str());
     }
   });

@@ -33,7 +33,8 @@ void SpinSleepBarrier::arrive_and_wait() {
 }
 
 ThreadGovernor::ThreadGovernor(int max, Options o)
-    : max_(std::max(1, max)), o_(o), current_(max_), stretch_(o.run_steps) {}
+    : max_(std::max(1, max)), o_(o), current_(max_), stretch_(o.run_steps),
+      on_(static_cast<std::size_t>(max_) + 1) {}
 
 long ThreadGovernor::steps_left() const {
   if (max_ == 1) return std::numeric_limits<long>::max();
@@ -56,6 +57,9 @@ void ThreadGovernor::start_probe() {
 
 void ThreadGovernor::report(long steps, double seconds) {
   if (max_ == 1 || steps <= 0) return;
+  Spent& on = on_[static_cast<std::size_t>(threads())];
+  on.steps += steps;
+  on.seconds += seconds;
   chunk_steps_ += steps;
   chunk_seconds_ += seconds;
   if (probing_) {
@@ -72,10 +76,20 @@ void ThreadGovernor::report(long steps, double seconds) {
       ++switches_;
       stretch_ = o_.run_steps;
       settled_rate_ = 0;
+      retried_ = false;
     } else {
-      // a probe that lost by far (a busy core: the probe's steps cost most) backs off faster
-      const long grow = rate < run_rate_ * o_.far_slower ? 4 : 2;
-      stretch_ = std::min(grow * stretch_, o_.max_run_steps);
+      // A probe that lost by far (a busy core: the probe's steps cost most) backs off faster.
+      // A probe of fewer threads that lost narrowly is tried again after one chunk before the
+      // stretch grows: beside a busy loop the first probe of one thread, a quarter second into
+      // the run, ran at 0.7 of the speed one thread reached a second later (the scheduler had
+      // not yet moved it off the loaded core), and lost to the two threads it would have beaten
+      // by 1.4x; the stretch then kept the run on the loaded core 2000 steps more (6 % of a
+      // 20 000-step bench).  A near loss costs at most a quarter of the probe's steps.
+      const bool far = rate < run_rate_ * o_.far_slower;
+      const bool retry = !far && probe_ < current_ && !retried_;
+      if (!retry) stretch_ = std::min((far ? 4 : 2) * stretch_, o_.max_run_steps);
+      if (retry) retried_ = true;  // once, until a win, a far loss or a change of speed
+      else if (far) retried_ = false;
       settled_rate_ = run_rate_;
     }
     since_probe_ = 0;
@@ -100,8 +114,17 @@ void ThreadGovernor::report(long steps, double seconds) {
   // one thread means every core is busy, and probing more threads then only costs.
   const double r = settled_rate_ > 0 ? run_rate_ / settled_rate_ : 1.0;
   const bool changed = (current_ < max_ && r > 1.0 + o_.change) || (current_ > 1 && r < 1.0 - o_.change);
-  if (changed) stretch_ = o_.run_steps;
+  if (changed) stretch_ = o_.run_steps, retried_ = false;
   if (changed || since_probe_ >= stretch_) start_probe();
+}
+
+double ThreadGovernor::overhead() const {
+  long steps = 0;
+  double seconds = 0;
+  for (const Spent& s : on_) steps += s.steps, seconds += s.seconds;
+  const Spent& now = on_[static_cast<std::size_t>(threads())];
+  if (max_ == 1 || now.steps <= 0 || !(now.seconds > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  return seconds / (static_cast<double>(steps) * now.seconds / static_cast<double>(now.steps)) - 1.0;
 }
 
 }  // namespace scarp

@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <vector>
 
 namespace scarp {
 
@@ -31,7 +32,8 @@ class SpinSleepBarrier {
 // Chooses the thread count of the next stretch of steps from the measured speeds.  It runs on
 // `max` threads, measuring its speed over chunks of `run_steps`; after a stretch it probes a neighbouring count (one fewer, or,
 // below max, one more first) for `probe_steps`, and keeps the probe's count when that was
-// faster by more than `margin`.  A probe that loses doubles the stretch before the next one,
+// faster by more than `margin`.  A probe that loses doubles the stretch before the next one
+// (a probe of fewer threads that loses narrowly is first tried again after one chunk),
 // or quadruples it when the probe ran below `far_slower` of the run's speed (up to
 // `max_run_steps`), so a quiet machine pays under 1 % for the probes.  A probe already below
 // `far_slower` after its first `probe_check_steps` ends there: on a busy machine a probe of one
@@ -66,6 +68,15 @@ class ThreadGovernor {
   // what the probes took, summed (their steps and seconds), for the overhead they cost
   long probe_steps() const { return probe_steps_total_; }
   double probe_seconds() const { return probe_seconds_total_; }
+  // every reported step and second by the thread count that ran it (probes included), so a run
+  // can set its time against its own speed on the count it settled on
+  // The governed steps' time against the same steps at the run's own speed on the count it is
+  // on now, less one: what the first chunk on all threads, the probes and the switches cost,
+  // measured within the run (a host that drifts between runs does not enter it; one that
+  // drifts within it does).  NaN on one thread, or before a step on this count.
+  double overhead() const;
+  long steps_on(int threads) const { return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)].steps : 0; }
+  double seconds_on(int threads) const { return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)].seconds : 0.0; }
 
  private:
   void start_probe();
@@ -78,6 +89,7 @@ class ThreadGovernor {
   long stretch_ = 0;          // steps between probes
   long since_probe_ = 0;      // steps on current_ since the last probe
   bool first_ = true;         // the first chunk (first_steps) is not over
+  bool retried_ = false;      // the last probe, of fewer threads, lost narrowly: retried once
   long chunk_steps_ = 0;      // measured in this chunk (run_steps, or the probe)
   double chunk_seconds_ = 0;
   double run_rate_ = 0;       // steps per second on current_, last stretch
@@ -85,6 +97,11 @@ class ThreadGovernor {
   long switches_ = 0, probes_ = 0;
   long probe_steps_total_ = 0;
   double probe_seconds_total_ = 0;
+  struct Spent {
+    long steps = 0;
+    double seconds = 0;
+  };
+  std::vector<Spent> on_;  // by thread count, [0] unused
 };
 
 }  // namespace scarp

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -102,6 +103,7 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.thread_probes = w.thread_governor().probes();
   r.thread_probe_steps = w.thread_governor().probe_steps();
   r.thread_probe_seconds = w.thread_governor().probe_seconds();
+  r.governor_overhead = w.thread_governor().overhead();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   r.peak_rss_bytes_per_particle =
@@ -213,7 +215,9 @@ std::string to_json(const BenchResult& r) {
     << ", \"threads_in_use\": " << r.threads_in_use
     << ", \"thread_switches\": " << r.thread_switches << ", \"thread_probes\": " << r.thread_probes
     << ", \"thread_probe_steps\": " << r.thread_probe_steps
-    << ", \"thread_probe_seconds\": " << r.thread_probe_seconds
+    << ", \"thread_probe_seconds\": " << r.thread_probe_seconds << ", \"governor_overhead\": ";
+  if (std::isfinite(r.governor_overhead)) o << r.governor_overhead; else o << "null";
+  o
     << ", \"lane_balls\": [";
   for (std::size_t L = 0; L < r.lane_balls.size(); ++L) o << (L ? ", " : "") << r.lane_balls[L];
   o << "]}";

@@ -46,6 +46,7 @@ struct BenchResult {
   long thread_switches = 0, thread_probes = 0;
   long thread_probe_steps = 0;       // the probes' steps and seconds, summed (the bed case)
   double thread_probe_seconds = 0;
+  double governor_overhead = 0;  // ThreadGovernor::overhead() (NaN on one thread)
 };
 
 BenchResult run_benchmark(const BenchOptions& opt);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <thread>
@@ -88,6 +89,42 @@ TEST(ThreadGovernor, AProbeLosingByFarEndsAtItsCheckAndANearOneRunsItsLength) {
     drive(far, 10, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
   EXPECT_EQ(far.threads(), 2);
   EXPECT_EQ(far.probe_steps() - before, 150);
+}
+
+TEST(ThreadGovernor, ItsOverheadIsItsTimeAgainstItsOwnSpeedOnTheCountItSettledOn) {
+  // busy core: 300 steps on two threads at 400/s, the winning probe of one (150 at 1000/s),
+  // then two far-losing probes of two threads (40 steps each) in 20 000 steps on one thread
+  ThreadGovernor g(2);
+  drive(g, 20000, [](int t) { return t == 2 ? 400.0 : 1000.0; });
+  ASSERT_EQ(g.threads(), 1);
+  EXPECT_EQ(g.steps_on(2), 300 + 2 * 40);
+  EXPECT_EQ(g.steps_on(1), 20000 - 380);
+  EXPECT_NEAR(g.seconds_on(2), 380 / 400.0, 1e-12);
+  EXPECT_NEAR(g.overhead(), (380 / 400.0 + 19620 / 1000.0) / 20.0 - 1.0, 1e-12);
+  // a quiet machine: only the one-thread probes (40 steps at half speed) cost
+  ThreadGovernor q(2);
+  drive(q, 20000, [](int t) { return t == 2 ? 2000.0 : 1000.0; });
+  const double probe_steps = static_cast<double>(q.probe_steps());
+  EXPECT_EQ(q.steps_on(1), q.probe_steps());
+  EXPECT_NEAR(q.overhead(), (probe_steps / 1000.0 + (20000 - probe_steps) / 2000.0) / 10.0 - 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(ThreadGovernor(1).overhead()));
+  EXPECT_TRUE(std::isnan(ThreadGovernor(2).overhead()));  // nothing reported yet
+}
+
+TEST(ThreadGovernor, AFirstProbeOfFewerThreadsThatLosesNarrowlyIsRetriedAfterOneChunk) {
+  // beside a busy loop: two threads at 1200 steps/s; the first probe of one thread meets the
+  // scheduler's start (1100: a narrow loss), every later one runs at 1680
+  ThreadGovernor g(2);
+  int one_thread_reports = 0;
+  drive(g, 1600, [&](int t) { return t == 2 ? 1200.0 : (++one_thread_reports <= 2 ? 1100.0 : 1680.0); });
+  EXPECT_EQ(g.threads(), 1);  // 300 + 150 + 1000 + 150: retried after one chunk, not two
+  EXPECT_EQ(g.switches(), 1);
+  // a narrow loss that persists is retried once, then the stretch doubles: probes at 300,
+  // 1450, 3600 and 7750 in 10 000 steps
+  ThreadGovernor near(2);
+  drive(near, 10000, [](int t) { return t == 2 ? 1200.0 : 1100.0; });
+  EXPECT_EQ(near.threads(), 2);
+  EXPECT_EQ(near.probes(), 4);
 }
 
 TEST(ThreadGovernor, ReturnsToAllThreadsWhenTheLoadLeaves) {
