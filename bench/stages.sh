@@ -5,7 +5,8 @@
 # 1 and on 2 threads, consolidation, the 80 g run and the 1 g run's first 10 mm of throw, each
 # between a bench just before and one just after it, the bracket repeated
 # SCARP_STAGES_REPEATS times (default 2); then `scarp bench` on 1 and 2 threads beside a busy
-# shell loop that loads one core (SCARP_STAGES_LOADED_ROUNDS rounds of 1, 2, 2, 1 threads). Prints each stage's particle-steps/s and its share of the
+# shell loop that loads one core (SCARP_STAGES_LOADED_ROUNDS rounds of 1, 2, 2, 1 threads).
+# Prints each stage's particle-steps/s and its share of the
 # benches around it, and, by stage and thread count, its share of the mean of those two
 # benches in each repeat with their median (the figure held to the 0.85 target: softer than
 # the lower of the two shares, which is printed beside it), and the loaded pairs with their
@@ -189,6 +190,7 @@ if pairs:
     m = statistics.mean(lg)
     line = f"loaded: 2 threads / 1 thread, geometric mean of {len(pairs)} pairs {math.exp(m):.3f}"
     if len(lg) > 1:
+        sys.dont_write_bytecode = True  # no __pycache__ in the source tree
         sys.path.insert(0, os.path.join(os.getcwd(), 'examples', 'fidelity'))
         from paired import t975  # Student's t, the one table of the repository
         h = t975(len(lg) - 1) * statistics.stdev(lg) / math.sqrt(len(lg))

@@ -53,9 +53,10 @@ void register_bench(CLI::App& app) {
       std::printf("lanes (balls)       ");
       for (const std::size_t b : r.lane_balls) std::printf(" %zu", b);
       std::printf("  (split by the threads' measured speed)\n");
-      std::printf("threads in use       %d (%ld probes: %ld steps in %.3f s; %ld switches)\n",
-                  r.threads_in_use, r.thread_probes, r.thread_probe_steps, r.thread_probe_seconds,
-                  r.thread_switches);
+      if (r.kind != "fault")  // the fault stage runs its own worlds; their governors are not reported
+        std::printf("threads in use       %d (%ld probes: %ld steps in %.3f s; %ld switches)\n",
+                    r.threads_in_use, r.thread_probes, r.thread_probe_steps, r.thread_probe_seconds,
+                    r.thread_switches);
       if (std::isfinite(r.governor_overhead))
         std::printf("governor overhead    %+.2f %% (its time against its own speed on %d thread%s)\n",
                     100.0 * r.governor_overhead, r.threads_in_use, r.threads_in_use == 1 ? "" : "s");

@@ -71,6 +71,7 @@ void ThreadGovernor::report(long steps, double seconds) {
     probe_steps_total_ += chunk_steps_;
     probe_seconds_total_ += chunk_seconds_;
     probing_ = false;
+    bool retry = false;
     if (rate > run_rate_ * (1.0 + o_.margin)) {
       current_ = probe_;
       ++switches_;
@@ -84,15 +85,20 @@ void ThreadGovernor::report(long steps, double seconds) {
       // the run, ran at 0.7 of the speed one thread reached a second later (the scheduler had
       // not yet moved it off the loaded core), and lost to the two threads it would have beaten
       // by 1.4x; the stretch then kept the run on the loaded core 2000 steps more (6 % of a
-      // 20 000-step bench).  A near loss costs at most a quarter of the probe's steps.
+      // 20 000-step bench).  A near loss costs at most a third of the probe's steps.
       const bool far = rate < run_rate_ * o_.far_slower;
-      const bool retry = !far && probe_ < current_ && !retried_;
+      retry = !far && probe_ < current_ && !retried_;
       if (!retry) stretch_ = std::min((far ? 4 : 2) * stretch_, o_.max_run_steps);
-      if (retry) retried_ = true;  // once, until a win, a far loss or a change of speed
-      else if (far) retried_ = false;
+      if (retry) {
+        retried_ = true;          // once, until a win, a far loss or a change of speed
+        last_direction_ = 1;      // so that start_probe() goes down again (below max: it alternates)
+      } else if (far) {
+        retried_ = false;
+      }
       settled_rate_ = run_rate_;
     }
-    since_probe_ = 0;
+    // a retry comes after one chunk, whatever the stretch has grown to
+    since_probe_ = retry ? std::max(0L, stretch_ - o_.run_steps) : 0;
     chunk_steps_ = 0;
     chunk_seconds_ = 0;
     return;
@@ -122,7 +128,7 @@ double ThreadGovernor::overhead() const {
   long steps = 0;
   double seconds = 0;
   for (const Spent& s : on_) steps += s.steps, seconds += s.seconds;
-  const Spent& now = on_[static_cast<std::size_t>(threads())];
+  const Spent& now = on_[static_cast<std::size_t>(current_)];  // not a probe's count
   if (max_ == 1 || now.steps <= 0 || !(now.seconds > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   return seconds / (static_cast<double>(steps) * now.seconds / static_cast<double>(now.steps)) - 1.0;
 }

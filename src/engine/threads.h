@@ -30,16 +30,16 @@ class SpinSleepBarrier {
 };
 
 // Chooses the thread count of the next stretch of steps from the measured speeds.  It runs on
-// `max` threads, measuring its speed over chunks of `run_steps`; after a stretch it probes a neighbouring count (one fewer, or,
-// below max, one more first) for `probe_steps`, and keeps the probe's count when that was
-// faster by more than `margin`.  A probe that loses doubles the stretch before the next one
-// (a probe of fewer threads that loses narrowly is first tried again after one chunk),
-// or quadruples it when the probe ran below `far_slower` of the run's speed (up to
-// `max_run_steps`), so a quiet machine pays under 1 % for the probes.  A probe already below
-// `far_slower` after its first `probe_check_steps` ends there: on a busy machine a probe of one
-// thread more runs at about 0.4 of the run's speed (measured beside a busy loop), so its full
-// length cost 2.5 times its steps and most of the run's loss to the probing; a probe that is
-// near, or winning, always runs its full length before it decides.  A change of the
+// `max` threads, measuring its speed over chunks of `run_steps`; after a stretch it probes a
+// neighbouring count (one fewer, or, below max, one more first) for `probe_steps`, and keeps
+// the probe's count when that was faster by more than `margin`.  A probe that loses doubles
+// the stretch before the next one (a probe of fewer threads that loses narrowly is first
+// tried again after one chunk), or quadruples it when the probe ran below `far_slower` of the
+// run's speed (up to `max_run_steps`), so a quiet machine pays under 1 % for the probes.  A
+// probe below `far_slower` at any report from its first `probe_check_steps` on ends there: on
+// a busy machine a probe of one thread more runs at about 0.4 of the run's speed (measured
+// beside a busy loop), so its full length cost 2.5 times its steps and most of the run's loss
+// to the probing; a probe never that far behind runs its full length.  A change of the
 // measured speed by more than `change` that another count could gain from (a rise below
 // `max`, a fall above one thread) restarts the probing at once.
 class ThreadGovernor {
@@ -58,6 +58,7 @@ class ThreadGovernor {
   ThreadGovernor(int max, Options o);
 
   int threads() const { return probing_ ? probe_ : current_; }
+  int settled() const { return current_; }  // the count it runs on between probes
   int max_threads() const { return max_; }
   // The next stretch may run up to this many steps before report() should be called.
   long steps_left() const;
@@ -68,13 +69,12 @@ class ThreadGovernor {
   // what the probes took, summed (their steps and seconds), for the overhead they cost
   long probe_steps() const { return probe_steps_total_; }
   double probe_seconds() const { return probe_seconds_total_; }
-  // every reported step and second by the thread count that ran it (probes included), so a run
-  // can set its time against its own speed on the count it settled on
-  // The governed steps' time against the same steps at the run's own speed on the count it is
-  // on now, less one: what the first chunk on all threads, the probes and the switches cost,
-  // measured within the run (a host that drifts between runs does not enter it; one that
-  // drifts within it does).  NaN on one thread, or before a step on this count.
+  // The governed steps' time against the same steps at the run's own speed on settled(), less
+  // one: what the first chunk on all threads, the probes and the switches cost, measured
+  // within the run (a host that drifts between runs does not enter it; one that drifts within
+  // it does).  NaN on one thread, or before a step on settled().
   double overhead() const;
+  // every reported step and second by the thread count that ran it (probes included)
   long steps_on(int threads) const { return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)].steps : 0; }
   double seconds_on(int threads) const { return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)].seconds : 0.0; }
 

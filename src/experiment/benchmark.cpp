@@ -98,7 +98,8 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.cross_pairs = w.cross_pairs();
   r.lane_balls = w.lane_sizes();
   r.profile = prof.table("the bed case", r.seconds);
-  r.threads_in_use = w.threads_in_use();
+  // the governor's settled count, not a probe's the run may have ended in
+  r.threads_in_use = w.thread_governor().max_threads() > 1 ? w.thread_governor().settled() : w.threads_in_use();
   r.thread_switches = w.thread_governor().switches();
   r.thread_probes = w.thread_governor().probes();
   r.thread_probe_steps = w.thread_governor().probe_steps();

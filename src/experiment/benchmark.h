@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,8 @@ struct BenchResult {
   long thread_switches = 0, thread_probes = 0;
   long thread_probe_steps = 0;       // the probes' steps and seconds, summed (the bed case)
   double thread_probe_seconds = 0;
-  double governor_overhead = 0;  // ThreadGovernor::overhead() (NaN on one thread)
+  // ThreadGovernor::overhead() (NaN on one thread, and in the fault case, which does not report it)
+  double governor_overhead = std::numeric_limits<double>::quiet_NaN();
 };
 
 BenchResult run_benchmark(const BenchOptions& opt);

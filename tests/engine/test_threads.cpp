@@ -107,6 +107,13 @@ TEST(ThreadGovernor, ItsOverheadIsItsTimeAgainstItsOwnSpeedOnTheCountItSettledOn
   const double probe_steps = static_cast<double>(q.probe_steps());
   EXPECT_EQ(q.steps_on(1), q.probe_steps());
   EXPECT_NEAR(q.overhead(), (probe_steps / 1000.0 + (20000 - probe_steps) / 2000.0) / 10.0 - 1.0, 1e-12);
+  // a run that ends inside a probe is still set against the count it settled on: the busy
+  // core, 10 steps into the probe of two threads after the switch (300 + 150 + 1000 + 10)
+  ThreadGovernor mid(2);
+  drive(mid, 1460, [](int t) { return t == 2 ? 400.0 : 1000.0; });
+  ASSERT_EQ(mid.threads(), 2);
+  ASSERT_EQ(mid.settled(), 1);
+  EXPECT_NEAR(mid.overhead(), (310 / 400.0 + 1150 / 1000.0) / 1.46 - 1.0, 1e-12);
   EXPECT_TRUE(std::isnan(ThreadGovernor(1).overhead()));
   EXPECT_TRUE(std::isnan(ThreadGovernor(2).overhead()));  // nothing reported yet
 }
@@ -125,6 +132,26 @@ TEST(ThreadGovernor, AFirstProbeOfFewerThreadsThatLosesNarrowlyIsRetriedAfterOne
   drive(near, 10000, [](int t) { return t == 2 ? 1200.0 : 1100.0; });
   EXPECT_EQ(near.threads(), 2);
   EXPECT_EQ(near.probes(), 4);
+}
+
+TEST(ThreadGovernor, TheRetryGoesDownAgainAfterOneChunkBetweenCountsAndAfterALongStretch) {
+  // up to three threads: three are slowed by a load (600 steps/s), two run at 1000, one at
+  // 1100 except at its first probe (950: a narrow loss).  300 on three, the probe of two wins;
+  // on two, probes alternate: three first (0.6 of two: a far loss, the stretch 1000 -> 4000),
+  // then one, which loses narrowly.  Its retry must go down again (not to three, the
+  // alternation's turn) and come one chunk later, not a 4000-step stretch later: the switch
+  // to one thread after 300 + 150 + 1000 + 40 + 4000 + 150 + 1000 + 150 steps.
+  ThreadGovernor g(3);
+  int one_thread_reports = 0;
+  auto rate = [&](int t) {
+    if (t == 3) return 600.0;
+    if (t == 2) return 1000.0;
+    return ++one_thread_reports <= 2 ? 950.0 : 1100.0;
+  };
+  drive(g, 6790, rate);
+  EXPECT_EQ(g.threads(), 1);
+  EXPECT_EQ(g.switches(), 2);
+  EXPECT_EQ(g.probes(), 4);
 }
 
 TEST(ThreadGovernor, ReturnsToAllThreadsWhenTheLoadLeaves) {
