@@ -6,11 +6,11 @@
 # between a bench just before and one just after it, the bracket repeated
 # SCARP_STAGES_REPEATS times (default 2); then `scarp bench` on 1 and 2 threads beside a busy
 # shell loop that loads one core (SCARP_STAGES_LOADED_ROUNDS rounds of 1, 2, 2, 1 threads).
-# Prints each stage's particle-steps/s and its share of the
-# benches around it, and, by stage and thread count, its share of the mean of those two
-# benches in each repeat with their median (the figure held to the 0.85 target: softer than
-# the lower of the two shares, which is printed beside it), and the loaded pairs with their
-# interval and the governor's own overhead.
+# Prints each stage's particle-steps/s and its share of the benches around it, and, by stage
+# and thread count, its share of the mean of those two benches in each repeat with their
+# median (the figure held to the 0.85 target: softer than the lower of the two shares, which
+# is printed beside it), and the loaded pairs with their interval and the governor's own
+# overhead.
 #   bench/stages.sh [folder]        (default: a new temporary folder; ~50 min on 2 free cores)
 # SCARP_STAGES_EXAMPLE=examples/default.toml tries the script on the small example (minutes).
 # Run it alone: another process on the machine makes every ratio below meaningless.

@@ -39,8 +39,7 @@ ThreadGovernor::ThreadGovernor(int max, Options o)
 long ThreadGovernor::steps_left() const {
   if (max_ == 1) return std::numeric_limits<long>::max();
   // a probe stops at its check first (a far loss ends it there)
-  const long check = std::min(o_.probe_check_steps, o_.probe_steps);
-  const long probe = chunk_steps_ < check ? check : o_.probe_steps;
+  const long probe = chunk_steps_ < probe_check() ? probe_check() : o_.probe_steps;
   const long chunk = probing_ ? probe : (first_ ? o_.first_steps : o_.run_steps);
   return std::max(1L, chunk - chunk_steps_);
 }
@@ -57,13 +56,13 @@ void ThreadGovernor::start_probe() {
 
 void ThreadGovernor::report(long steps, double seconds) {
   if (max_ == 1 || steps <= 0) return;
-  Spent& on = on_[static_cast<std::size_t>(threads())];
+  Spent& on = on_[static_cast<std::size_t>(threads())];  // 1 <= threads() <= max_
   on.steps += steps;
   on.seconds += seconds;
   chunk_steps_ += steps;
   chunk_seconds_ += seconds;
   if (probing_) {
-    if (chunk_steps_ < o_.probe_check_steps && chunk_steps_ < o_.probe_steps) return;
+    if (chunk_steps_ < probe_check()) return;
     const double rate = static_cast<double>(chunk_steps_) / std::max(chunk_seconds_, 1e-12);
     // past its check, a probe runs on unless it is losing by far
     if (chunk_steps_ < o_.probe_steps && !(rate < run_rate_ * o_.far_slower)) return;
@@ -88,12 +87,12 @@ void ThreadGovernor::report(long steps, double seconds) {
       // 20 000-step bench).  A near loss costs at most a third of the probe's steps.
       const bool far = rate < run_rate_ * o_.far_slower;
       retry = !far && probe_ < current_ && !retried_;
-      if (!retry) stretch_ = std::min((far ? 4 : 2) * stretch_, o_.max_run_steps);
       if (retry) {
-        retried_ = true;          // once, until a win, a far loss or a change of speed
-        last_direction_ = 1;      // so that start_probe() goes down again (below max: it alternates)
-      } else if (far) {
-        retried_ = false;
+        retried_ = true;      // once, until a win, a far loss or a change of speed
+        last_direction_ = 1;  // so that start_probe() goes down again (below max: it alternates)
+      } else {
+        stretch_ = std::min((far ? 4 : 2) * stretch_, o_.max_run_steps);
+        if (far) retried_ = false;
       }
       settled_rate_ = run_rate_;
     }
@@ -128,9 +127,14 @@ double ThreadGovernor::overhead() const {
   long steps = 0;
   double seconds = 0;
   for (const Spent& s : on_) steps += s.steps, seconds += s.seconds;
-  const Spent& now = on_[static_cast<std::size_t>(current_)];  // not a probe's count
-  if (max_ == 1 || now.steps <= 0 || !(now.seconds > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const Spent& now = spent(current_);  // not a probe's count; on one thread nothing is reported
+  if (now.steps <= 0 || !(now.seconds > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   return seconds / (static_cast<double>(steps) * now.seconds / static_cast<double>(now.steps)) - 1.0;
+}
+
+const ThreadGovernor::Spent& ThreadGovernor::spent(int threads) const {
+  static const Spent none{};
+  return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)] : none;
 }
 
 }  // namespace scarp

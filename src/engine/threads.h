@@ -9,6 +9,7 @@
 // computes what.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -75,11 +76,17 @@ class ThreadGovernor {
   // it does).  NaN on one thread, or before a step on settled().
   double overhead() const;
   // every reported step and second by the thread count that ran it (probes included)
-  long steps_on(int threads) const { return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)].steps : 0; }
-  double seconds_on(int threads) const { return threads >= 1 && threads <= max_ ? on_[static_cast<std::size_t>(threads)].seconds : 0.0; }
+  long steps_on(int threads) const { return spent(threads).steps; }
+  double seconds_on(int threads) const { return spent(threads).seconds; }
 
  private:
+  struct Spent {
+    long steps = 0;
+    double seconds = 0;
+  };
   void start_probe();
+  long probe_check() const { return std::min(o_.probe_check_steps, o_.probe_steps); }
+  const Spent& spent(int threads) const;  // zero outside 1..max_
   int max_;
   Options o_;
   int current_;
@@ -97,10 +104,6 @@ class ThreadGovernor {
   long switches_ = 0, probes_ = 0;
   long probe_steps_total_ = 0;
   double probe_seconds_total_ = 0;
-  struct Spent {
-    long steps = 0;
-    double seconds = 0;
-  };
   std::vector<Spent> on_;  // by thread count, [0] unused
 };
 

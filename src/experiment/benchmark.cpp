@@ -98,8 +98,9 @@ BenchResult run_benchmark(const BenchOptions& opt) {
   r.cross_pairs = w.cross_pairs();
   r.lane_balls = w.lane_sizes();
   r.profile = prof.table("the bed case", r.seconds);
-  // the governor's settled count, not a probe's the run may have ended in
-  r.threads_in_use = w.thread_governor().max_threads() > 1 ? w.thread_governor().settled() : w.threads_in_use();
+  // the governor's settled count, not a probe's the run may have ended in (step() keeps the
+  // governor's maximum at the world's, and an ungoverned world never leaves it)
+  r.threads_in_use = w.thread_governor().settled();
   r.thread_switches = w.thread_governor().switches();
   r.thread_probes = w.thread_governor().probes();
   r.thread_probe_steps = w.thread_governor().probe_steps();
@@ -217,9 +218,11 @@ std::string to_json(const BenchResult& r) {
     << ", \"thread_switches\": " << r.thread_switches << ", \"thread_probes\": " << r.thread_probes
     << ", \"thread_probe_steps\": " << r.thread_probe_steps
     << ", \"thread_probe_seconds\": " << r.thread_probe_seconds << ", \"governor_overhead\": ";
-  if (std::isfinite(r.governor_overhead)) o << r.governor_overhead; else o << "null";
-  o
-    << ", \"lane_balls\": [";
+  if (std::isfinite(r.governor_overhead))
+    o << r.governor_overhead;
+  else
+    o << "null";
+  o << ", \"lane_balls\": [";
   for (std::size_t L = 0; L < r.lane_balls.size(); ++L) o << (L ? ", " : "") << r.lane_balls[L];
   o << "]}";
   return o.str();
